@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(s3d LANGUAGES CXX VERSION 0.1.0)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(S3D_NATIVE "Tune for this machine's CPU (-march=native); off keeps binaries portable across a farm" OFF)
+option(S3D_BUILD_TESTS "Build the tests and benchmarks" ON)
+
+# OpenCV 4.6 headers mix enum types, which C++20 flags as deprecated: not our code.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-deprecated-enum-enum-conversion)
+if(S3D_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(TBB REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
+find_package(OpenImageIO REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_subdirectory(stereo)
+add_subdirectory(io)
+add_subdirectory(render)
+add_subdirectory(cli)
+
+if(S3D_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

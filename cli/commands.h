@@ -1,0 +1,21 @@
+#pragma once
+// The subcommands. Each add*Command registers its options on the root app and returns how
+// to run it once parsed; run() throws on bad input (main prints the message) and returns
+// the exit code.
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace s3d::cli {
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command addConvertCommand(CLI::App& root);  // convert.cpp
+Command addInspectCommand(CLI::App& root);  // inspect.cpp
+Command addSampleCommand(CLI::App& root);   // sample.cpp
+
+}  // namespace s3d::cli

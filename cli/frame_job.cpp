@@ -1,0 +1,153 @@
+#include "cli/frame_job.h"
+
+#include <cctype>
+#include <chrono>
+#include <filesystem>
+
+#include "cli/preview.h"
+#include "io/sequence.h"
+#include "io/stereo_exr.h"
+#include "stereo/diagnostics.h"
+#include "stereo/layout.h"
+
+namespace s3d::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+bool isExr(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".exr";
+}
+
+const char* layoutName(Layout l) {
+  switch (l) {
+    case Layout::Separate: return "separate";
+    case Layout::StereoExr: return "stereo-exr";
+    case Layout::Sbs: return "sbs";
+    case Layout::SbsHalf: return "sbs-half";
+    case Layout::Tb: return "tb";
+    case Layout::TbHalf: return "tb-half";
+    case Layout::Anaglyph: return "anaglyph";
+  }
+  return "?";
+}
+
+ImageToWrite eyeImage(const ConvertedFrame& f, size_t eye, bool withDepth) {
+  ImageToWrite img;
+  img.pixels = f.eyes[eye].color;
+  img.channels = f.input.colorChannels;
+  img.transfer = f.input.transfer;
+  if (withDepth) img.depth = f.eyes[eye].depth;
+  return img;
+}
+
+}  // namespace
+
+Layout resolveLayout(std::optional<Layout> requested, const std::string& pattern,
+                     size_t eyeCount, std::optional<PixelType> type) {
+  const bool views = hasViewField(pattern);
+  if (eyeCount == 1) {
+    if (requested && *requested != Layout::Separate)
+      throw OptionError(std::string("--layout ") + layoutName(*requested) +
+                        " needs both eyes; with --eyes left or right use --layout separate");
+    return Layout::Separate;
+  }
+  const Layout layout = requested ? *requested
+                        : views   ? Layout::Separate
+                        : isExr(pattern) ? Layout::StereoExr
+                                         : Layout::Sbs;
+  if (layout == Layout::Separate && !views)
+    throw OptionError("--layout separate writes one file per eye: the output '" + pattern +
+                      "' needs a view field (%V or %v)");
+  if (layout != Layout::Separate && views)
+    throw OptionError(std::string("--layout ") + layoutName(layout) +
+                      " writes one file for both eyes: the output '" + pattern +
+                      "' must not hold %V / %v");
+  if (layout == Layout::StereoExr && !isExr(pattern))
+    throw OptionError("--layout stereo-exr needs an .exr output, not '" + pattern + "'");
+  if (layout == Layout::StereoExr && type && *type != PixelType::Half && *type != PixelType::Float)
+    throw OptionError("--layout stereo-exr stores half or float, not 8/16-bit integers");
+  return layout;
+}
+
+void checkOutputPattern(const std::string& pattern, bool sequence) {
+  if (sequence && !hasFrameField(pattern))
+    throw OptionError("the input is a sequence: the output '" + pattern +
+                      "' needs a frame field (# or %04d)");
+  if (!sequence && hasFrameField(pattern))
+    throw OptionError("the input is a single frame: the output '" + pattern +
+                      "' must not hold a frame field (# or %04d)");
+}
+
+ConvertedFrame convertFrame(const StereoOptions& opts, const FramePlan& plan, int frame,
+                            const ReprojectSettings& settings) {
+  ConvertedFrame f;
+  f.frame = frame;
+  f.sequence = plan.sequence;
+  const FrameSource src = frameSource(opts, plan, frame);
+  f.colorFile = src.colorPath;
+
+  auto start = Clock::now();
+  f.input = readFrame(src);
+  f.times.readMs = msSince(start);
+
+  f.rig = resolveFrameRig(opts, f.input.color.cols, f.input.depthCodeMax, f.input.attributes,
+                          src.colorPath, frame);
+  start = Clock::now();
+  f.eyes = reproject(f.input.color, f.input.depth, f.rig.encoding, f.rig.rig, f.rig.eyes,
+                     f.rig.outWidth, settings, settings.stats ? &f.stats : nullptr);
+  if (settings.diagnostics)
+    for (const EyeResult& eye : f.eyes) f.windowMasks.push_back(windowViolationMask(eye.parallaxPx));
+  f.times.convertMs = msSince(start);
+  return f;
+}
+
+void writeLayout(ConvertedFrame& f, Layout layout, const std::string& pattern,
+                 std::optional<PixelType> type) {
+  const auto start = Clock::now();
+  const int frame = f.frame;
+  // One file for both eyes (every layout but separate): the pattern has no view field.
+  const std::string path = layout == Layout::Separate ? "" : expandPattern(pattern, frame);
+  auto packed = [&](const cv::Mat& pixels) {
+    ImageToWrite img;
+    img.pixels = pixels;
+    img.channels = f.input.colorChannels;
+    img.transfer = f.input.transfer;
+    writeImage(path, img, frame, type);
+  };
+  const cv::Mat* left = f.eyes.size() == 2 ? &f.eyes[0].color : nullptr;
+  const cv::Mat* right = f.eyes.size() == 2 ? &f.eyes[1].color : nullptr;
+  switch (layout) {
+    case Layout::Separate:
+      for (size_t i = 0; i < f.eyes.size(); ++i)
+        writeImage(expandPattern(pattern, frame, f.rig.eyes[i].name), eyeImage(f, i, true), frame,
+                   type);
+      break;
+    case Layout::StereoExr:
+      writeStereoExr(path, eyeImage(f, 0, true), eyeImage(f, 1, true), frame,
+                     type.value_or(PixelType::Half));
+      break;
+    case Layout::Sbs: packed(sideBySide(*left, *right, false)); break;
+    case Layout::SbsHalf: packed(sideBySide(*left, *right, true)); break;
+    case Layout::Tb: packed(topBottom(*left, *right, false)); break;
+    case Layout::TbHalf: packed(topBottom(*left, *right, true)); break;
+    case Layout::Anaglyph: {
+      ImageToWrite img;
+      img.pixels = anaglyphDubois(linearRgb(*left, f.input.transfer),
+                                  linearRgb(*right, f.input.transfer));
+      img.channels = {"R", "G", "B"};
+      img.transfer = Transfer::Linear;
+      writeImage(path, img, frame, type);
+      break;
+    }
+  }
+  f.times.writeMs = msSince(start);
+}
+
+}  // namespace s3d::cli

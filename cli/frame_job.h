@@ -1,0 +1,62 @@
+#pragma once
+// The thin pipeline of one frame: read (io) -> resolve the rig -> reproject (stereo) ->
+// pack the eyes into the chosen layout -> write (io). No options parsing here: it takes the
+// typed options of stereo_options.h.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "cli/stereo_options.h"
+#include "io/image_io.h"
+#include "stereo/reproject.h"
+
+namespace s3d::cli {
+
+enum class Layout { Separate, StereoExr, Sbs, SbsHalf, Tb, TbHalf, Anaglyph };
+
+// The layout for an output pattern: the requested one, checked, or the default (separate
+// when the pattern holds %V / %v, else stereo-exr for .exr, else sbs). A single eye is
+// always written as separate files (a pattern without a view field is fine then).
+// Throws OptionError: separate with two eyes and no view field, a view field with a
+// one-file layout, stereo-exr to a non-.exr file or with an integer pixel type, a two-eye
+// layout with one eye.
+Layout resolveLayout(std::optional<Layout> requested, const std::string& outputPattern,
+                     size_t eyeCount, std::optional<PixelType> type);
+
+// The output pattern must hold a frame field exactly when the input is a sequence (else
+// every frame would overwrite one file, or a single frame would get a made-up number).
+// Throws OptionError.
+void checkOutputPattern(const std::string& outputPattern, bool sequence);
+
+struct FrameTimes {
+  double readMs = 0, convertMs = 0, writeMs = 0;  // wall time of each step
+};
+
+struct ConvertedFrame {
+  int frame = 0;
+  bool sequence = false;   // file names carry the frame number
+  std::string colorFile;   // the frame's color file, for messages
+  Frame input;
+  FrameRig rig;
+  std::vector<EyeResult> eyes;      // one per rig.eyes
+  std::vector<cv::Mat> windowMasks; // per eye, CV_8U; only with settings.diagnostics
+  ReprojectStats stats;             // only with settings.stats
+  FrameTimes times;
+};
+
+// Reads frame `frame` of the plan and synthesizes its eyes. IoError from io propagates
+// unchanged (it names the file and frame); a depth of another size than the color is one.
+ConvertedFrame convertFrame(const StereoOptions& opts, const FramePlan& plan, int frame,
+                            const ReprojectSettings& settings);
+
+// Writes the frame's eyes as `layout` to the expanded `outputPattern` and records the
+// write time in f.times. type: nullopt = from the extension (Half for stereo-exr).
+// Separate files keep all source channels plus the eye's depth as Z (EXR only); the packed
+// layouts drop depth; the anaglyph is linear RGB.
+void writeLayout(ConvertedFrame& f, Layout layout, const std::string& outputPattern,
+                 std::optional<PixelType> type);
+
+}  // namespace s3d::cli

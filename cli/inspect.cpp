@@ -1,0 +1,125 @@
+// s3d inspect: one frame in; both eyes as display previews, the diagnostics, a labelled
+// contact sheet and a short summary on stdout.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/diagnostics_output.h"
+#include "cli/frame_job.h"
+#include "cli/preview.h"
+#include "cli/stats_json.h"
+#include "cli/stereo_options.h"
+#include "stereo/contact_sheet.h"
+#include "stereo/diagnostics.h"
+#include "stereo/layout.h"
+
+namespace s3d::cli {
+namespace {
+
+constexpr int kSheetColumns = 4;
+constexpr int kTileWidth = 480;
+
+struct InspectOptions {
+  StereoOptions stereo;
+  std::string outputDir;
+};
+
+void writeDisplayPng(const std::string& path, const cv::Mat& rgb8, int frame) {
+  ImageToWrite img;
+  img.pixels = rgb8;
+  img.transfer = Transfer::SRGB;
+  writeImage(path, img, frame, PixelType::UInt8);
+}
+
+void printSummary(const ConvertedFrame& f, double totalMs) {
+  const ReprojectStats& s = f.stats;
+  std::printf("%s (frame %d)\n", f.colorFile.c_str(), f.frame);
+  std::printf("size: %dx%d (source %dx%d, overscan %d px)\n", f.rig.outWidth, f.input.color.rows,
+              f.input.color.cols, f.input.color.rows, f.rig.overscanPx);
+  std::printf("parallax: min %.2f px, max %.2f px;", s.parallaxMin, s.parallaxMax);
+  for (const auto& [percent, d] : s.parallaxPercentiles) std::printf(" p%g %.2f", percent, d);
+  std::printf("\n");
+  for (size_t i = 0; i < s.eyes.size(); ++i) {
+    const EyeStats& e = s.eyes[i];
+    int64_t total = 0;
+    for (int64_t n : e.classCounts) total += n;
+    std::printf("%s (k %+g):", e.name.c_str(), e.k);
+    for (int c = 0; c < kPixelClassCount; ++c)
+      std::printf(" %s %.2f%%", pixelClassKey(static_cast<PixelClass>(c)),
+                  total ? 100.0 * e.classCounts[c] / total : 0.0);
+    std::printf("; window violations %d px\n",
+                i < f.windowMasks.size() ? cv::countNonZero(f.windowMasks[i]) : 0);
+  }
+  std::printf("clamps (source px): min-z %lld, back %lld, front %lld; invalid depth %lld\n",
+              static_cast<long long>(s.clampMinZ), static_cast<long long>(s.clampBack),
+              static_cast<long long>(s.clampFront), static_cast<long long>(s.invalidPixels));
+  std::printf("time: read %.1f ms, reproject %.1f ms, total %.1f ms\n", f.times.readMs,
+              f.times.convertMs, totalMs);
+}
+
+int runInspect(const InspectOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto threads = limitThreads(o.stereo);
+  validateStereoOptions(o.stereo);
+  const FramePlan plan = planFrames(o.stereo);
+  if (plan.frames.size() != 1)
+    throw OptionError("inspect looks at one frame: give a single frame to --frames");
+  ReprojectSettings settings = o.stereo.settings;
+  settings.diagnostics = true;
+  settings.stats = true;
+
+  ConvertedFrame f = convertFrame(o.stereo, plan, plan.frames[0], settings);
+  const int frame = f.frame;
+  const auto writeStart = std::chrono::steady_clock::now();
+  const std::filesystem::path dir(o.outputDir);
+
+  std::vector<ContactTile> tiles;
+  tiles.push_back({"source", displayPreview(f.input.color, f.input.transfer)});
+  tiles.push_back({"depth", sourceDepthPreview(f.input.depth, f.rig.encoding, f.rig.rig)});
+  const float range = std::max(std::abs(f.stats.parallaxMin), std::abs(f.stats.parallaxMax));
+  tiles.push_back({std::string("parallax ") + f.rig.eyes.back().name,
+                   parallaxHeatMap(f.eyes.back().parallaxPx, range)});
+  for (size_t i = 0; i < f.eyes.size(); ++i)
+    tiles.push_back({std::string("holes ") + f.rig.eyes[i].name, pixelClassImage(f.eyes[i].pixelClass)});
+  for (size_t i = 0; i < f.eyes.size(); ++i) {
+    cv::Mat preview = displayPreview(f.eyes[i].color, f.input.transfer);
+    writeDisplayPng((dir / (std::string(f.rig.eyes[i].name) + ".png")).string(), preview, frame);
+    tiles.push_back({f.rig.eyes[i].name, preview});
+  }
+  if (f.eyes.size() == 2) {
+    const cv::Mat anaglyph = anaglyphDubois(linearRgb(f.eyes[0].color, f.input.transfer),
+                                            linearRgb(f.eyes[1].color, f.input.transfer));
+    tiles.push_back({"anaglyph", displayPreview(anaglyph, Transfer::Linear)});
+  }
+  writeDisplayPng((dir / "contact.png").string(), contactSheet(tiles, kSheetColumns, kTileWidth),
+                  frame);
+  f.times.writeMs = std::chrono::duration<double, std::milli>(
+                        std::chrono::steady_clock::now() - writeStart).count();
+  writeDiagnostics(f, o.outputDir);
+
+  printSummary(f, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                      .count());
+  std::printf("wrote %s: contact.png, ", o.outputDir.c_str());
+  for (const EyeView& eye : f.rig.eyes) std::printf("%s.png, ", eye.name);
+  std::printf("diagnostics\n");
+  return 0;
+}
+
+}  // namespace
+
+Command addInspectCommand(CLI::App& root) {
+  auto o = std::make_shared<InspectOptions>();
+  CLI::App* app = root.add_subcommand(
+      "inspect",
+      "One frame: both eyes, diagnostics and a contact sheet into a folder. Previews of linear "
+      "(HDR) input are clamped to [0, 1] and sRGB-encoded, without tone mapping");
+  addStereoOptions(*app, o->stereo);
+  app->add_option("-o,--output", o->outputDir, "Output folder")->required();
+  return {app, [o] { return runInspect(*o); }};
+}
+
+}  // namespace s3d::cli

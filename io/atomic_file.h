@@ -1,0 +1,15 @@
+#pragma once
+// Atomic file creation: write under a temporary name in the destination folder, then rename,
+// so that a reader (or --resume after a crash) never sees a half-written file.
+
+#include <functional>
+#include <string>
+
+namespace s3d {
+
+// Creates the parent folders of `path`, calls write(tmpPath) with a temporary path in the
+// same folder that keeps the extension (so format-by-extension writers work), then renames
+// it to `path`. If write throws, the temporary file is removed and the exception propagates.
+void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write);
+
+}  // namespace s3d

@@ -1,0 +1,96 @@
+#pragma once
+// Reading frames (color + depth) and writing images through OpenImageIO.
+// Images are cv::Mat CV_32FC(n), channels in file order (R, G, B, A, ...; EXR stores names
+// sorted, and OIIO hands them back R, G, B, A first, then the others).
+// Alpha is read and written as the file stores it: io/ never multiplies or divides color by
+// alpha (PNG color under alpha is unassociated, EXR's associated; converting is the caller's).
+// A file whose data window is smaller than its display window (an auto-cropped EXR) is read
+// at display-window size, zero outside the data window.
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace s3d {
+
+// Bad input or a failed write: the message names the file, the frame and the problem.
+struct IoError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// How stored values relate to light: float files are linear; 8/16-bit files are sRGB.
+enum class Transfer { Linear, SRGB };
+
+enum class PixelType { Half, Float, UInt8, UInt16 };
+
+struct FrameSource {
+  std::string colorPath;     // image with the color channels
+  std::string depthPath;     // image with depth; empty = the color file
+  std::string depthChannel;  // channel name; empty = "Z", then "depth.Z", then (a separate
+                             // depth file only) its first channel
+  int frame = 0;             // frame number, for messages
+};
+
+struct Frame {
+  cv::Mat color;                           // CV_32FC(n): every channel of the color file
+                                           // except the depth channel, values as stored
+                                           // (8/16-bit normalized to [0,1])
+  std::vector<std::string> colorChannels;  // their names ("R", "G", "B", "A", ...)
+  Transfer transfer = Transfer::Linear;    // of the color values
+  cv::Mat depth;                           // CV_32F: raw depth values; from 8/16-bit files
+                                           // the integer codes (0..255 / 0..65535)
+  double depthCodeMax = 1;                 // 1 for float depth, 255 or 65535 for integers
+  // The color file's header attributes named "s3d:*" (for example a rig written by the
+  // renderer); numeric ones stringified ("2.5").
+  std::vector<std::pair<std::string, std::string>> attributes;
+};
+
+// Reads color and depth. Throws IoError naming the file and frame for: a missing or
+// unreadable (truncated, corrupt) file, a missing depth channel, color and depth of different
+// sizes, a color file that holds nothing but the depth channel.
+Frame readFrame(const FrameSource& src);
+
+// Reads any image (all channels). Throws IoError on failure.
+struct Image {
+  cv::Mat pixels;  // CV_32FC(n)
+  std::vector<std::string> channels;
+  Transfer transfer = Transfer::Linear;
+  double codeMax = 1;  // 1 for float files, else the integer maximum (values are normalized)
+};
+// Integer files (8/16/32-bit) are Transfer::SRGB, float and half files Transfer::Linear.
+Image readImage(const std::string& path, int frame);
+
+// One image to write: channels in order with names; a separate float depth plane is
+// appended as channel "Z" (float) in formats that hold it (EXR), dropped elsewhere.
+struct ImageToWrite {
+  cv::Mat pixels;                     // CV_32FC(n), or CV_8UC(n) for ready display images
+                                      // (sRGB codes, written as they are; `transfer` ignored)
+  std::vector<std::string> channels;  // names; empty = R, G, B, A by count (Y for one)
+  Transfer transfer = Transfer::Linear;  // of `pixels`; converted to the file's convention
+                                         // (EXR/float TIFF linear, 8/16-bit sRGB)
+  cv::Mat depth;                      // optional CV_32F, written as float "Z"
+  // String attributes for the header, e.g. "s3d:convergence". EXR and PNG (text chunks)
+  // keep them; TIFF drops them (OIIO has no place for arbitrary TIFF metadata).
+  std::vector<std::pair<std::string, std::string>> attributes;
+};
+
+// The pixel type an extension implies (case-insensitive): .exr -> Half, .png/.jpg/.jpeg ->
+// UInt8, .tif/.tiff -> UInt16. Throws IoError naming the path for any other extension.
+PixelType defaultPixelType(const std::string& path);
+
+// Writes atomically (temporary name in the same folder, then rename; parent folders are
+// created). type: nullopt = defaultPixelType. Integer types get values clamped to [0,1] (NaN
+// -> 0) and rounded; half gets finite values clamped to ±65504 (never inf). Throws IoError
+// naming file and frame; a failed write leaves no file behind.
+void writeImage(const std::string& path, const ImageToWrite& image, int frame,
+                std::optional<PixelType> type = std::nullopt);
+
+// Color transfer functions (IEC 61966-2-1), per value; alpha is never converted. NaN and
+// negatives give 0; values above 1 follow the curve (a writer clamps them later).
+float srgbToLinear(float v);
+float linearToSrgb(float v);
+
+}  // namespace s3d

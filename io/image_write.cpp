@@ -1,0 +1,130 @@
+// Writing images through OpenImageIO. The file's convention decides the transfer: float and
+// half files hold linear light, 8/16-bit files hold sRGB codes. Values are converted to it,
+// clamped to what the pixel type holds, and quantized by OIIO (which rounds).
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include "io/atomic_file.h"
+#include "io/file_values.h"
+#include "io/image_io.h"
+#include "io/io_error.h"
+
+namespace s3d {
+namespace {
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+std::optional<PixelType> typeForExtension(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext == ".exr") return PixelType::Half;
+  if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") return PixelType::UInt8;
+  if (ext == ".tif" || ext == ".tiff") return PixelType::UInt16;
+  return std::nullopt;
+}
+
+std::string unknownExtension(const std::string& path) {
+  return "no image format for extension \"" + lowerExtension(path) +
+         "\" (use .exr, .png, .tif, .tiff, .jpg)";
+}
+
+OIIO::TypeDesc typeDescOf(PixelType t) {
+  switch (t) {
+    case PixelType::Half:
+      return OIIO::TypeDesc::HALF;
+    case PixelType::Float:
+      return OIIO::TypeDesc::FLOAT;
+    case PixelType::UInt8:
+      return OIIO::TypeDesc::UINT8;
+    case PixelType::UInt16:
+      return OIIO::TypeDesc::UINT16;
+  }
+  return OIIO::TypeDesc::UNKNOWN;
+}
+
+// values with depth appended as one more channel.
+cv::Mat withDepth(const cv::Mat& values, const cv::Mat& depth, const std::string& path, int frame) {
+  if (depth.type() != CV_32FC1 || depth.size() != values.size())
+    throw ioError(path, frame, "depth must be CV_32F and the size of the pixels");
+  const int n = values.channels();
+  cv::Mat out(values.size(), CV_32FC(n + 1));
+  const cv::Mat src[] = {values, depth};
+  std::vector<int> fromTo;
+  for (int c = 0; c <= n; ++c) {
+    fromTo.push_back(c);
+    fromTo.push_back(c);
+  }
+  cv::mixChannels(src, 2, &out, 1, fromTo.data(), size_t(n + 1));
+  return out;
+}
+
+OIIO::ImageSpec makeSpec(const cv::Mat& data, const std::vector<std::string>& names, PixelType t,
+                         bool lastIsFloatZ) {
+  OIIO::ImageSpec spec(data.cols, data.rows, data.channels(), typeDescOf(t));
+  spec.channelnames = names;
+  spec.alpha_channel = -1;
+  for (size_t c = 0; c < names.size(); ++c)
+    if (names[c] == "A") spec.alpha_channel = int(c);
+  if (lastIsFloatZ) {
+    spec.channelformats.assign(names.size(), typeDescOf(t));
+    spec.channelformats.back() = OIIO::TypeDesc::FLOAT;
+    spec.z_channel = int(names.size()) - 1;
+  }
+  spec.attribute("oiio:ColorSpace", isIntegerType(t) ? "sRGB" : "Linear");
+  // Color is written as given, never divided by alpha (see the alpha note in image_io.h).
+  if (isIntegerType(t)) spec.attribute("oiio:UnassociatedAlpha", 1);
+  return spec;
+}
+
+void writeWithOiio(const std::string& tmpPath, const OIIO::ImageSpec& spec, const cv::Mat& data,
+                   const std::string& path, int frame) {
+  auto out = OIIO::ImageOutput::create(tmpPath);
+  if (!out) throw ioError(path, frame, "cannot write this format: " + OIIO::geterror());
+  if (!out->open(tmpPath, spec)) throw ioError(path, frame, "cannot write: " + out->geterror());
+  if (!out->write_image(OIIO::TypeDesc::FLOAT, data.data) || !out->close())
+    throw ioError(path, frame, "cannot write: " + out->geterror());
+}
+
+}  // namespace
+
+PixelType defaultPixelType(const std::string& path) {
+  if (const auto t = typeForExtension(path)) return *t;
+  throw IoError(path + ": " + unknownExtension(path));
+}
+
+void writeImage(const std::string& path, const ImageToWrite& image, int frame,
+                std::optional<PixelType> type) {
+  if (image.pixels.empty()) throw ioError(path, frame, "no pixels to write");
+  if (!type) type = typeForExtension(path);
+  if (!type) throw ioError(path, frame, unknownExtension(path));
+  const PixelType t = *type;
+  std::vector<std::string> names = channelNamesOf(image, path, frame);
+  cv::Mat data = fileValues(image, names, t, path, frame);
+  const bool withZ = !image.depth.empty() && lowerExtension(path) == ".exr";
+  if (withZ) {
+    if (std::find(names.begin(), names.end(), "Z") != names.end())
+      throw ioError(path, frame, "a \"Z\" channel and a depth plane");
+    data = withDepth(data, image.depth, path, frame);
+    names.push_back("Z");
+  }
+  OIIO::ImageSpec spec = makeSpec(data, names, t, withZ);
+  for (const auto& [name, value] : image.attributes) spec.attribute(name, value);
+  try {
+    writeAtomically(path,
+                    [&](const std::string& tmp) { writeWithOiio(tmp, spec, data, path, frame); });
+  } catch (const IoError&) {
+    throw;
+  } catch (const std::exception& e) {  // folders that cannot be created, a failed rename
+    throw ioError(path, frame, e.what());
+  }
+}
+
+}  // namespace s3d

@@ -1,0 +1,38 @@
+#pragma once
+// Hole classification and filling in the item buffer (after the scatter). Every empty run
+// of bins is a rounding hole (its two neighbours are adjacent, depth-continuous source
+// pixels: interpolate), a disocclusion (fill from the farther neighbour: stretch its edge,
+// mirror its texture back, or leave it Empty), or a screen-edge hole (a run touching the
+// guard bins: extend or mirror the outermost item). Fill items sit at bin centers, so after
+// this pass every bin holds at most one item and the raster's bracket search is one compare.
+
+#include "stereo/item_buffer.h"
+
+namespace s3d {
+
+// Source-adjacency threshold (source pixels) and shift-continuity threshold (output pixels)
+// of the rounding-hole test. Measured on a prototype (../shared/DESIGN.md): treating every
+// edge as continuous costs ~1.2 dB, never interpolating ~0.4 dB.
+inline constexpr float kAdjacentSrcPx = 1.5f;
+inline constexpr float kContinuousShiftPx = 1.0f;
+
+// True when items a and b (bin indices) come from neighbouring source pixels of one surface.
+bool itemsConnected(const ItemBuffer& items, int a, int b);
+
+// Links every pair of occupied neighbouring bins whose items are connected.
+void linkItems(ItemBuffer& items);
+
+// Empties each lone farther item between two connected nearer items that it is connected
+// to neither of: background leaking through a stretched foreground (a crack); the rounding
+// fill then closes it. Needs linkItems first (links are the prefilter).
+void removeCracks(ItemBuffer& items);
+
+// Classifies and fills every empty run, linking fill items to the surface they continue.
+// Rounding holes are always interpolated; `fill` applies to disocclusions and screen edges.
+// Needs linkItems first.
+void fillHoles(ItemBuffer& items, HoleFill fill);
+
+// linkItems, removeCracks, fillHoles: the whole hole pass of one row.
+void resolveHoles(ItemBuffer& items, HoleFill fill);
+
+}  // namespace s3d

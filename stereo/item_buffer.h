@@ -1,0 +1,51 @@
+#pragma once
+// The per-scanline item buffer (one per task, reused row after row). Bins cover output
+// pixels -1 .. W (guard bins on both sides so the raster can bracket the frame edges) and
+// are stored at index bin + 1. An item is a structure-of-arrays entry: where it landed
+// (newX, output pixels), where it came from (oldX, source pixels), its depth-test key
+// (smaller is nearer, +inf = empty bin), this eye's shift k*d, its PixelClass, and whether
+// it is connected to the next bin's item (the raster interpolates only across links).
+// A bin's class is stored only when a fill writes it: an occupied bin is Source unless a
+// fill said otherwise, an empty bin (key = +inf) is Empty whatever cls holds (binClass).
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "stereo/reproject.h"
+
+namespace s3d {
+
+// floor() as an int for |v| < 2^31, in operations SSE2 vectorizes (truncate, then step down
+// where truncation rounded up): baseline x86-64 has no vector floor instruction.
+inline int floorToInt(float v) {
+  const int i = int(v);
+  return i - int(float(i) > v);
+}
+
+struct ItemBuffer {
+  int width = 0;  // output width W; the buffer has W + 2 bins
+  std::vector<float> newX, oldX, key, shift;
+  std::vector<uint8_t> cls;
+  std::vector<float> link;  // 1 or 0; float so that the raster's selects vectorize
+  std::vector<int32_t> srcBin;  // scatter scratch, per source pixel
+  std::vector<float> srcNewX;
+};
+
+// The class of bin j.
+inline PixelClass binClass(const ItemBuffer& items, int j) {
+  return items.key[size_t(j)] < std::numeric_limits<float>::infinity() ? PixelClass(items.cls[size_t(j)])
+                                                                         : PixelClass::Empty;
+}
+
+// Resizes to W + 2 bins and empties every bin (key = +inf, class Source, no links).
+void clearItems(ItemBuffer& items, int outWidth);
+
+// Scatters one source row: source pixel i (center i + 0.5) lands at
+// x' = i + 0.5 - marginPx + k * dPx[i] and wins its bin floor(x') if its key is smaller
+// than the bin's (ties keep the leftmost source pixel). Positions outside [-1, W + 1)
+// go nowhere; so do pixels with key = +inf.
+void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int srcWidth,
+                  int marginPx, float k);
+
+}  // namespace s3d

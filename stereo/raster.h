@@ -1,0 +1,45 @@
+#pragma once
+// Raster: turn a filled item buffer into one output row. For each output pixel center
+// c = x + 0.5 the items bracketing c in new x give the source position (old x): linearly
+// interpolated across a link, otherwise taken from the item whose +-1/2-pixel footprint
+// covers c (the nearer if both or neither do) and extrapolated with slope 1. A separate
+// pass turns positions into clamped sample indices and weights, so that the sampling loop
+// over the channels is lean.
+
+#include <cstdint>
+#include <vector>
+
+#include "stereo/item_buffer.h"
+
+namespace s3d {
+
+// One output row: per pixel the source position (source pixels, centers at i + 0.5), the
+// class and the shift k*d of the item it came from, and the filter taps.
+struct RasterRow {
+  std::vector<float> srcX;
+  std::vector<float> shift;      // only when asked for (diagnostics)
+  std::vector<uint8_t> cls;      // only when asked for, or when some pixel is Empty
+  std::vector<int32_t> tap0;     // first source pixel of the filter footprint (clamped)
+  std::vector<int32_t> tap1;     // second (linear), clamped; cubic clamps at sampling
+  std::vector<float> weight;     // fractional offset in [0, 1)
+  bool hasEmpty = false;         // some pixel is of class Empty
+};
+
+// Computes srcX for output pixels [0, W); with `diagnostics` also cls and shift. Empty
+// pixels get srcX = 0.5 and shift 0; when there are any, cls is always filled.
+void rasterPositions(RasterRow& out, const ItemBuffer& items, bool diagnostics);
+
+// Computes the taps and weights of `row` for a source row of srcWidth pixels.
+void computeTaps(RasterRow& row, int srcWidth);
+
+// Samples `channels` interleaved floats per pixel from src (srcWidth pixels) at the taps
+// of `row` into dst (row.srcX.size() pixels, same channel count). Indices clamp at the
+// source edges. Pixels of class Empty are written as zero.
+void sampleRow(float* dst, const float* src, int channels, int srcWidth, const RasterRow& row,
+               Filter filter);
+
+// Nearest-pixel lookup of a single plane (the eye's depth): no mixing across depth edges.
+// The nearest source pixel is tap0 or tap1, whichever the weight is closer to.
+void sampleNearest(float* dst, const float* src, const RasterRow& row);
+
+}  // namespace s3d

@@ -1,0 +1,217 @@
+// Frame driver of the item-buffer reprojector: rows in parallel bands, one item buffer per
+// task, both eyes of a row while its source row is in cache. Each output row depends only
+// on its source row, so the result is identical for any thread count and band size.
+#include "stereo/reproject.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <tbb/blocked_range.h>
+#include <tbb/combinable.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include "stereo/hole_fill.h"
+#include "stereo/item_buffer.h"
+#include "stereo/raster.h"
+
+namespace s3d {
+namespace {
+
+enum Stage { kDecode, kScatter, kFill, kRaster, kSample, kStageCount };
+constexpr const char* kStageNames[kStageCount] = {"decode", "scatter", "fill", "raster", "sample"};
+
+struct Scratch {
+  std::vector<float> dPx, key, depthOut;
+  std::vector<uint8_t> flags;
+  ItemBuffer items;
+  RasterRow raster;
+};
+
+struct LocalStats {
+  std::vector<std::array<int64_t, kPixelClassCount>> classCounts;
+  int64_t invalid = 0, minZ = 0, back = 0, front = 0;
+  std::array<int64_t, kStageCount> ns{};
+};
+
+// Times stages only when asked: a frame without --stats pays nothing.
+struct StageClock {
+  bool on;
+  std::chrono::steady_clock::time_point t;
+  explicit StageClock(bool enabled) : on(enabled) {
+    if (on) t = std::chrono::steady_clock::now();
+  }
+  void lap(LocalStats& s, Stage stage) {
+    if (!on) return;
+    const auto now = std::chrono::steady_clock::now();
+    s.ns[stage] += std::chrono::duration_cast<std::chrono::nanoseconds>(now - t).count();
+    t = now;
+  }
+};
+
+void validate(const cv::Mat& color, const cv::Mat& depth, std::span<const EyeView> eyes,
+              int outWidth) {
+  if (color.empty() || color.depth() != CV_32F)
+    throw std::invalid_argument("reproject: color must be a non-empty CV_32F image");
+  if (depth.type() != CV_32FC1 || depth.size() != color.size())
+    throw std::invalid_argument("reproject: depth must be CV_32FC1 of the color's size");
+  if (outWidth < 1 || outWidth > color.cols || (color.cols - outWidth) % 2 != 0)
+    throw std::invalid_argument("reproject: output width must be in [1, source width] and "
+                                "leave an even overscan margin");
+  if (eyes.empty()) throw std::invalid_argument("reproject: no eye requested");
+}
+
+void percentiles(ReprojectStats& st, const cv::Mat& dPlane, const cv::Mat& flagPlane) {
+  std::vector<float> d;
+  d.reserve(dPlane.total());
+  for (int y = 0; y < dPlane.rows; ++y) {
+    const float* dr = dPlane.ptr<float>(y);
+    const uint8_t* fr = flagPlane.ptr<uint8_t>(y);
+    for (int x = 0; x < dPlane.cols; ++x)
+      if (!(fr[x] & kFlagInvalid)) d.push_back(dr[x]);
+  }
+  st.parallaxPercentiles.clear();
+  if (d.empty()) return;
+  st.parallaxMin = *std::min_element(d.begin(), d.end());
+  st.parallaxMax = *std::max_element(d.begin(), d.end());
+  for (double p : {1.0, 5.0, 50.0, 95.0, 99.0}) {
+    const size_t i = std::min(d.size() - 1, size_t(p / 100.0 * double(d.size() - 1) + 0.5));
+    std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(i), d.end());
+    st.parallaxPercentiles.emplace_back(p, d[i]);
+  }
+}
+
+}  // namespace
+
+void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat& depth,
+               const DepthEncoding& enc, const StereoRig& rig, std::span<const EyeView> eyes,
+               int outWidth, const ReprojectSettings& settings, ReprojectStats* stats) {
+  validate(color, depth, eyes, outWidth);
+  const auto start = std::chrono::steady_clock::now();
+  const int srcW = color.cols, h = color.rows, ch = color.channels();
+  const int margin = (srcW - outWidth) / 2;
+  const bool diag = settings.diagnostics;
+  const bool wantStats = stats != nullptr;
+  const bool wantFlags = diag || wantStats;
+  const size_t nEyes = eyes.size();
+
+  out.resize(nEyes);
+  for (auto& e : out) {
+    e.color.create(h, outWidth, CV_32FC(ch));
+    e.depth.create(h, outWidth, CV_32FC1);
+    if (diag) {
+      e.pixelClass.create(h, outWidth, CV_8UC1);
+      e.parallaxPx.create(h, outWidth, CV_32FC1);
+      e.flags.create(h, outWidth, CV_8UC1);
+    } else {  // no stale diagnostics from an earlier frame
+      e.pixelClass.release();
+      e.parallaxPx.release();
+      e.flags.release();
+    }
+  }
+  cv::Mat dPlane, flagPlane;  // source parallax and flags, for percentiles
+  if (wantStats) {
+    dPlane.create(h, srcW, CV_32FC1);
+    flagPlane.create(h, srcW, CV_8UC1);
+  }
+
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  tbb::combinable<LocalStats> local([&] {
+    LocalStats s;
+    s.classCounts.resize(nEyes);
+    return s;
+  });
+
+  auto body = [&](const tbb::blocked_range<int>& rows) {
+    Scratch& s = scratch.local();
+    LocalStats& ls = local.local();
+    s.dPx.resize(size_t(srcW));
+    s.key.resize(size_t(srcW));
+    s.depthOut.resize(size_t(srcW));
+    s.flags.resize(size_t(srcW));
+    const ParallaxRow pr{s.dPx.data(), s.key.data(), s.depthOut.data(),
+                         wantFlags ? s.flags.data() : nullptr};
+    for (int y = rows.begin(); y != rows.end(); ++y) {
+      StageClock clock(wantStats);
+      decodeDepthRow(pr, depth.ptr<float>(y), srcW, y, srcW, h, enc, rig);
+      if (wantStats) {
+        std::copy(s.dPx.begin(), s.dPx.end(), dPlane.ptr<float>(y));
+        std::copy(s.flags.begin(), s.flags.end(), flagPlane.ptr<uint8_t>(y));
+        for (uint8_t f : s.flags) {
+          ls.invalid += (f & kFlagInvalid) != 0;
+          ls.minZ += (f & kFlagMinZ) != 0;
+          ls.back += (f & kFlagSepBack) != 0;
+          ls.front += (f & kFlagSepFront) != 0;
+        }
+      }
+      clock.lap(ls, kDecode);
+      for (size_t e = 0; e < nEyes; ++e) {
+        const float k = float(eyes[e].k);
+        clearItems(s.items, outWidth);
+        scatterItems(s.items, s.dPx.data(), s.key.data(), srcW, margin, k);
+        clock.lap(ls, kScatter);
+        resolveHoles(s.items, settings.fill);
+        clock.lap(ls, kFill);
+        rasterPositions(s.raster, s.items, diag || wantStats);
+        computeTaps(s.raster, srcW);
+        clock.lap(ls, kRaster);
+        EyeResult& r = out[e];
+        sampleRow(r.color.ptr<float>(y), color.ptr<float>(y), ch, srcW, s.raster, settings.filter);
+        sampleNearest(r.depth.ptr<float>(y), s.depthOut.data(), s.raster);
+        clock.lap(ls, kSample);
+        if (wantStats)
+          for (uint8_t c : s.raster.cls) ++ls.classCounts[e][c];
+        if (diag) {
+          std::copy(s.raster.cls.begin(), s.raster.cls.end(), r.pixelClass.ptr<uint8_t>(y));
+          float* par = r.parallaxPx.ptr<float>(y);
+          uint8_t* fl = r.flags.ptr<uint8_t>(y);
+          // The full parallax d of the surface seen: this eye's shift / k (k = 0: source's own).
+          for (int x = 0; x < outWidth; ++x) {
+            const size_t i = size_t(std::clamp(floorToInt(s.raster.srcX[size_t(x)]), 0, srcW - 1));
+            par[x] = k != 0.f ? s.raster.shift[size_t(x)] / k : s.dPx[i];
+            fl[x] = s.flags[i];
+          }
+        }
+      }
+    }
+  };
+  tbb::parallel_for(tbb::blocked_range<int>(0, h, std::max(1, settings.bandRows)), body,
+                    tbb::simple_partitioner());
+
+  if (wantStats) {
+    ReprojectStats& st = *stats;
+    st = ReprojectStats{};
+    st.sourcePixels = int64_t(srcW) * h;
+    st.eyes.resize(nEyes);
+    for (size_t e = 0; e < nEyes; ++e) {
+      st.eyes[e].name = eyes[e].name;
+      st.eyes[e].k = eyes[e].k;
+    }
+    std::array<int64_t, kStageCount> ns{};
+    local.combine_each([&](const LocalStats& ls) {
+      st.invalidPixels += ls.invalid;
+      st.clampMinZ += ls.minZ;
+      st.clampBack += ls.back;
+      st.clampFront += ls.front;
+      for (size_t e = 0; e < nEyes; ++e)
+        for (int c = 0; c < kPixelClassCount; ++c) st.eyes[e].classCounts[c] += ls.classCounts[e][c];
+      for (int i = 0; i < kStageCount; ++i) ns[i] += ls.ns[i];
+    });
+    for (int i = 0; i < kStageCount; ++i) st.stages.push_back({kStageNames[i], double(ns[i]) * 1e-6});
+    percentiles(st, dPlane, flagPlane);
+    st.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
+}
+
+std::vector<EyeResult> reproject(const cv::Mat& color, const cv::Mat& depth,
+                                 const DepthEncoding& enc, const StereoRig& rig,
+                                 std::span<const EyeView> eyes, int outWidth,
+                                 const ReprojectSettings& settings, ReprojectStats* stats) {
+  std::vector<EyeResult> out;
+  reproject(out, color, depth, enc, rig, eyes, outWidth, settings, stats);
+  return out;
+}
+
+}  // namespace s3d

@@ -1,0 +1,39 @@
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+include(GoogleTest)
+
+# One test executable per library; each folder's *.cpp files are its tests.
+function(s3d_test_exe name folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(sources)
+    add_executable(${name} ${sources})
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      S3D_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+      S3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    if(TARGET s3d)
+      target_compile_definitions(${name} PRIVATE S3D_BINARY="$<TARGET_FILE:s3d>")
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
+endfunction()
+
+s3d_test_exe(s3d_stereo_tests stereo s3d_stereo)
+s3d_test_exe(s3d_io_tests io s3d_io)
+if(TARGET s3d_render)
+  s3d_test_exe(s3d_render_tests render s3d_render)
+endif()
+if(TARGET s3d_cli)
+  s3d_test_exe(s3d_cli_tests cli s3d_cli)
+endif()
+if(TARGET s3d_cli_tests)
+  add_dependencies(s3d_cli_tests s3d)
+endif()
+
+# Benchmarks: built, never run by ctest (run build/tests/s3d_bench by hand).
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+if(bench_sources)
+  add_executable(s3d_bench ${bench_sources})
+  target_link_libraries(s3d_bench PRIVATE s3d_stereo s3d_io benchmark::benchmark opencv_imgproc)
+  target_compile_options(s3d_bench PRIVATE -fno-trapping-math)
+endif()

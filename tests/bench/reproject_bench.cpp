@@ -1,0 +1,154 @@
+// Speed of the stereo core against same-run baselines (issue 2):
+// both eyes of a 1920x1080 RGBA float frame + float depth, linear filter, stretch fill,
+// against two cv::remap (INTER_LINEAR, same image) and a memcpy of the same bytes
+// (source color + depth into each eye's color + depth), at 1 and 2 threads. Every
+// contender writes into buffers it reuses across iterations, as a sequence conversion does.
+// Run: build/tests/s3d_bench   (prints ratios after the table)
+#include <benchmark/benchmark.h>
+
+#include <cstring>
+#include <map>
+#include <random>
+
+#include <opencv2/imgproc.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include "stereo/reproject.h"
+
+namespace {
+
+constexpr int kW = 1920, kH = 1080;
+
+struct BenchFrame {
+  cv::Mat color, depth;
+};
+
+// A frame with texture and depth edges: a ground ramp, a far wall, boxes and discs nearer.
+const BenchFrame& frame() {
+  static const BenchFrame f = [] {
+    BenchFrame b;
+    b.color.create(kH, kW, CV_32FC4);
+    b.depth.create(kH, kW, CV_32FC1);
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<float> u(0.f, 1.f);
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x) {
+        float* c = b.color.ptr<float>(y) + 4 * x;
+        const float n = u(rng);
+        c[0] = 0.5f + 0.5f * std::sin(0.05f * x) * n;
+        c[1] = 0.5f + 0.5f * std::cos(0.03f * y) * n;
+        c[2] = n;
+        c[3] = 1.f;
+        float z = y > kH / 2 ? 1.5f * kH / float(2 * y - kH + 1) * 4.f : 40.f;  // ground / wall
+        z = std::min(z, 40.f);
+        if ((x / 160) % 3 == 1 && (y / 120) % 3 == 1) z = 2.f + float((x / 160) % 5);  // boxes
+        const float dx = float(x % 400) - 200.f, dy = float(y % 300) - 150.f;
+        if (dx * dx + dy * dy < 80.f * 80.f && (x / 400 + y / 300) % 2 == 0) z = 3.f;  // discs
+        b.depth.at<float>(y, x) = z;
+      }
+    return b;
+  }();
+  return f;
+}
+
+s3d::StereoRig rig() {
+  s3d::StereoRig r;
+  r.focalPx = s3d::focalFromFov(60, kW);
+  r.interaxial = 0.065;
+  r.convergence = 6;
+  return r;
+}
+
+void BM_StereoBothEyes(benchmark::State& state) {
+  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
+  const auto& f = frame();
+  const s3d::EyeView eyes[2] = {{"left", -0.5}, {"right", 0.5}};
+  const s3d::StereoRig r = rig();
+  std::vector<s3d::EyeResult> out;  // reused: steady state of a sequence, as for the baselines
+  for (auto _ : state) {
+    s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, {});
+    benchmark::DoNotOptimize(out[0].color.data);
+  }
+}
+
+void BM_TwoRemaps(benchmark::State& state) {
+  cv::setNumThreads(int(state.range(0)));
+  const auto& f = frame();
+  cv::Mat mapX[2], mapY(kH, kW, CV_32FC1), out[2];
+  for (int e = 0; e < 2; ++e) {
+    mapX[e].create(kH, kW, CV_32FC1);
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x) mapX[e].at<float>(y, x) = float(x) + (e ? 3.25f : -3.25f);
+  }
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) mapY.at<float>(y, x) = float(y);
+  for (auto _ : state) {
+    for (int e = 0; e < 2; ++e) {
+      cv::remap(f.color, out[e], mapX[e], mapY, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    }
+    benchmark::DoNotOptimize(out[0].data);
+  }
+  cv::setNumThreads(-1);
+}
+
+void BM_MemcpySameBytes(benchmark::State& state) {
+  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
+  const auto& f = frame();
+  cv::Mat color[2], depth[2];
+  for (int e = 0; e < 2; ++e) {
+    color[e].create(kH, kW, CV_32FC4);
+    depth[e].create(kH, kW, CV_32FC1);
+  }
+  for (auto _ : state) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, kH, 16), [&](const tbb::blocked_range<int>& rows) {
+      for (int y = rows.begin(); y < rows.end(); ++y)
+        for (int e = 0; e < 2; ++e) {
+          std::memcpy(color[e].ptr(y), f.color.ptr(y), kW * 16);
+          std::memcpy(depth[e].ptr(y), f.depth.ptr(y), kW * 4);
+        }
+    }, tbb::simple_partitioner());
+    benchmark::DoNotOptimize(color[0].data);
+  }
+}
+
+BENCHMARK(BM_StereoBothEyes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TwoRemaps)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MemcpySameBytes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Remembers each run's real time so that main() can print the ratios of the same run.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  std::map<std::string, double> ms;
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs)
+      if (r.run_type == Run::RT_Iteration) ms[r.benchmark_name()] = r.GetAdjustedRealTime();
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  auto get = [&](const std::string& n) {
+    for (const auto& [name, t] : reporter.ms)
+      if (name.rfind(n, 0) == 0) return t;
+    return 0.0;
+  };
+  for (int t : {1, 2}) {
+    const std::string s = "/" + std::to_string(t) + "/real_time";
+    const double stereo = get("BM_StereoBothEyes" + s), remap = get("BM_TwoRemaps" + s),
+                 copy = get("BM_MemcpySameBytes" + s);
+    if (stereo > 0 && remap > 0 && copy > 0)
+      std::printf("threads %d: stereo %.2f ms = %.2fx two remaps (%.2f ms), %.2fx memcpy (%.2f ms)\n",
+                  t, stereo, stereo / remap, remap, stereo / copy, copy);
+  }
+  const double s1 = get("BM_StereoBothEyes/1/"), s2 = get("BM_StereoBothEyes/2/");
+  if (s1 > 0 && s2 > 0) std::printf("stereo scaling 1 -> 2 threads: %.2fx\n", s1 / s2);
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,100 @@
+#include "cli_test_support.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace s3d::test {
+namespace {
+
+fs::path logRoot() {
+  return fs::temp_directory_path() / ("s3d_cli_logs." + std::to_string(::getpid()));
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+}  // namespace
+
+std::string q(const fs::path& p) {
+  std::string s = "'";
+  for (char c : p.string()) s += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return s + "'";
+}
+
+// Removes this process's log folder when the test program ends.
+struct LogCleanup {
+  ~LogCleanup() {
+    std::error_code ignored;
+    fs::remove_all(logRoot(), ignored);
+  }
+};
+
+RunResult runS3d(const std::string& args) {
+  static LogCleanup cleanup;
+  fs::create_directories(logRoot());
+  const fs::path out = logRoot() / "stdout.txt", err = logRoot() / "stderr.txt";
+  const std::string cmd = q(S3D_BINARY) + " " + args + " >" + q(out) + " 2>" + q(err);
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::vector<std::string> filesBelow(const fs::path& dir) {
+  std::vector<std::string> files;
+  if (!fs::exists(dir)) return files;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) files.push_back(fs::relative(e.path(), dir).string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+void CliTest::SetUp() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  dir_ = fs::temp_directory_path() / "s3d_cli_tests" /
+         (std::string(info->test_suite_name()) + "." + info->name());
+  fs::remove_all(dir_);
+  fs::create_directories(dir_);
+}
+
+void CliTest::TearDown() {
+  if (!HasFailure()) fs::remove_all(dir_);
+}
+
+TestFrame makeFrame(int width, int height, float z, float boxZ) {
+  TestFrame f;
+  f.color.create(height, width, CV_32FC4);
+  f.depth.create(height, width, CV_32F);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      f.color.at<cv::Vec4f>(y, x) = {x * 0.01f, y * 0.01f, 0.5f, 1.0f};
+      const bool box = boxZ > 0 && std::abs(x - width / 2) < width / 6 &&
+                       std::abs(y - height / 2) < height / 4;
+      f.depth.at<float>(y, x) = box ? boxZ : z;
+    }
+  return f;
+}
+
+void writeExrFrame(const fs::path& path, const TestFrame& f,
+                   const std::vector<std::pair<std::string, std::string>>& attributes) {
+  ImageToWrite img;
+  img.pixels = f.color;
+  img.channels = {"R", "G", "B", "A"};
+  img.transfer = Transfer::Linear;
+  img.depth = f.depth;
+  img.attributes = attributes;
+  writeImage(path.string(), img, 0, PixelType::Float);
+}
+
+}  // namespace s3d::test

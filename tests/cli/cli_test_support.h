@@ -1,0 +1,57 @@
+#pragma once
+// Helpers for the end-to-end tests: a fresh folder per test, running the built s3d binary
+// with its stdout/stderr captured (outside the folder under test), and small input frames
+// written through io.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "io/image_io.h"
+
+namespace s3d::test {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exitCode = -1;
+  std::string out, err;
+};
+
+// Runs `S3D_BINARY args` (args is shell text; quote paths with q()).
+RunResult runS3d(const std::string& args);
+
+// Single-quoted for the shell.
+std::string q(const fs::path& p);
+
+// All regular files below `dir` (relative paths, sorted); empty when dir does not exist.
+std::vector<std::string> filesBelow(const fs::path& dir);
+
+// A test's own folder: <tmp>/s3d_cli_tests/<suite>.<test>, emptied first, removed after a
+// passing test (kept for looking at after a failure).
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+  fs::path dir_;
+};
+
+// A synthetic frame: horizontal ramp color (R = x * 0.01, G = y * 0.01, B = 0.5, A = 1) and
+// planar depth `z` everywhere except a box of depth `boxZ` in the middle (boxZ <= 0: none).
+struct TestFrame {
+  cv::Mat color;  // CV_32FC4
+  cv::Mat depth;  // CV_32F
+};
+TestFrame makeFrame(int width, int height, float z, float boxZ = 0);
+
+// Writes color + Z as a float EXR (with header attributes when given).
+void writeExrFrame(const fs::path& path, const TestFrame& f,
+                   const std::vector<std::pair<std::string, std::string>>& attributes = {});
+
+// The rig flags that suit makeFrame's depths.
+inline const std::string kRigFlags = " --fov 60 --interaxial 0.1 --convergence 8";
+
+}  // namespace s3d::test

@@ -1,0 +1,147 @@
+// Depth decoding: every kind gives the planar depth it encodes; invalid values are flagged.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "stereo/depth.h"
+
+namespace s3d {
+namespace {
+
+struct Decoded {
+  std::vector<float> d, key, z;
+  std::vector<uint8_t> flags;
+};
+
+Decoded decode(const std::vector<float>& values, const DepthEncoding& enc, const StereoRig& rig,
+               int y = 0, int srcWidth = 0, int srcHeight = 1) {
+  const int n = int(values.size());
+  Decoded r{std::vector<float>(n), std::vector<float>(n), std::vector<float>(n), std::vector<uint8_t>(n)};
+  decodeDepthRow({r.d.data(), r.key.data(), r.z.data(), r.flags.data()}, values.data(), n, y,
+                 srcWidth > 0 ? srcWidth : n, srcHeight, enc, rig);
+  return r;
+}
+
+StereoRig testRig() {
+  StereoRig rig;
+  rig.focalPx = 800;
+  rig.interaxial = 0.06;
+  rig.convergence = 5;
+  return rig;
+}
+
+TEST(DepthDecode, PlanarZGivesTheParallaxModel) {
+  const StereoRig rig = testRig();
+  Decoded r = decode({1.f, 5.f, 20.f}, {}, rig);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(r.d[i], parallaxPx(rig, r.z[i]), 1e-4);
+    EXPECT_EQ(r.flags[i], 0);
+  }
+  EXPECT_NEAR(r.d[1], 0.f, 1e-5) << "the convergence plane has zero parallax";
+  EXPECT_LT(r.key[0], r.key[2]) << "nearer has the smaller key";
+}
+
+TEST(DepthDecode, InfinityIsAtInfinityAndValid) {
+  const StereoRig rig = testRig();
+  Decoded r = decode({std::numeric_limits<float>::infinity()}, {}, rig);
+  EXPECT_NEAR(r.d[0], rig.focalPx * rig.interaxial / rig.convergence, 1e-3);
+  EXPECT_TRUE(std::isinf(r.z[0]));
+  EXPECT_EQ(r.flags[0], 0);
+}
+
+TEST(DepthDecode, NanZeroNegativeAndSentinelAreInvalidBackground) {
+  DepthEncoding enc;
+  enc.invalidValue = 1234.0;
+  const StereoRig rig = testRig();
+  Decoded r = decode({std::nanf(""), 0.f, -3.f, 1234.f}, enc, rig);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(r.flags[i], kFlagInvalid) << i;
+    EXPECT_NEAR(r.d[i], rig.focalPx * rig.interaxial / rig.convergence, 1e-3) << "at infinity";
+    EXPECT_TRUE(std::isfinite(r.d[i]));
+  }
+}
+
+TEST(DepthDecode, RadialDistanceIsConvertedWithThePixelRay) {
+  StereoRig rig = testRig();
+  rig.focalPx = 100;
+  // Pixel x = 150 of a 200-wide row 0 of a 1-high image: ray (1, 0, 1) -> z = dist / sqrt(2).
+  std::vector<float> v(200, 10.f);
+  DepthEncoding enc;
+  enc.kind = DepthKind::Distance;
+  Decoded r = decode(v, enc, rig, 0, 200, 1);
+  EXPECT_NEAR(r.z[150 - 1], 10.0 / std::sqrt(1.0 + std::pow((149.5 - 100.0) / 100.0, 2)), 1e-4);
+  EXPECT_NEAR(r.z[99], 10.0 / std::sqrt(1.0 + std::pow(0.5 / 100.0, 2)), 1e-4);
+}
+
+TEST(DepthDecode, ZBufferConventionsRecoverPlanarDepth) {
+  const double n = 0.5, f = 100;
+  DepthEncoding enc;
+  enc.kind = DepthKind::ZBuffer;
+  enc.nearZ = n;
+  enc.farZ = f;
+  for (double z : {0.5, 1.0, 3.0, 40.0, 100.0}) {
+    const double d3d = f / (f - n) * (1 - n / z);  // D3D projection, [0,1]
+    const double glNdc = 2 * d3d - 1;
+    const double rev = 1 - d3d;
+    enc.zbuffer = ZBufferConvention::D3D;
+    EXPECT_NEAR(decode({float(d3d)}, enc, testRig()).z[0], z, z * 1e-4) << "d3d " << z;
+    enc.zbuffer = ZBufferConvention::GL;
+    EXPECT_NEAR(decode({float(glNdc)}, enc, testRig()).z[0], z, z * 1e-4) << "gl " << z;
+    enc.zbuffer = ZBufferConvention::ReverseZ;
+    EXPECT_NEAR(decode({float(rev)}, enc, testRig()).z[0], z, z * 1e-3) << "reverse " << z;
+  }
+}
+
+TEST(DepthDecode, ReverseZWithInfiniteFarReachesInfinityAtZero) {
+  DepthEncoding enc;
+  enc.kind = DepthKind::ZBuffer;
+  enc.zbuffer = ZBufferConvention::ReverseZ;
+  enc.nearZ = 0.1;
+  enc.farZ = std::numeric_limits<double>::infinity();
+  Decoded r = decode({0.f, 0.01f, 1.f}, enc, testRig());
+  EXPECT_TRUE(std::isinf(r.z[0]));
+  EXPECT_NEAR(r.z[1], 10.0, 1e-3);
+  EXPECT_NEAR(r.z[2], 0.1, 1e-6);
+  EXPECT_EQ(r.flags[0], 0);
+}
+
+TEST(DepthDecode, IntegerCodesAreNormalizedByCodeMax) {
+  DepthEncoding enc;
+  enc.kind = DepthKind::Inverse;
+  enc.nearZ = 1;
+  enc.farZ = 10;
+  enc.codeMax = 255;
+  Decoded r = decode({255.f, 0.f, 300.f}, enc, testRig());
+  EXPECT_NEAR(r.z[0], 1.0, 1e-5);
+  EXPECT_NEAR(r.z[1], 10.0, 1e-4);
+  EXPECT_EQ(r.flags[2], kFlagInvalid) << "out of the code range";
+}
+
+TEST(DepthDecode, DisparityIsScaledAndInvalidIsNeverScattered) {
+  DepthEncoding enc;
+  enc.kind = DepthKind::Disparity;
+  enc.disparityScale = -0.25;
+  enc.invalidValue = 0;
+  Decoded r = decode({40.f, 0.f, std::nanf("")}, enc, testRig());
+  EXPECT_FLOAT_EQ(r.d[0], -10.f);
+  EXPECT_TRUE(std::isinf(r.key[1]) && r.key[1] > 0);
+  EXPECT_EQ(r.flags[1], kFlagInvalid);
+  EXPECT_EQ(r.flags[2], kFlagInvalid);
+  EXPECT_TRUE(std::isfinite(r.d[2]));
+}
+
+TEST(DepthDecode, DenormalAndHugeDepthsStayFiniteAndOrdered) {
+  const StereoRig rig = testRig();
+  Decoded r = decode({1e-40f, 1e30f, std::numeric_limits<float>::max()}, {}, rig);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_TRUE(std::isfinite(r.d[i])) << i;
+    EXPECT_FALSE(std::isnan(r.key[i])) << i;
+  }
+  EXPECT_LT(r.key[0], r.key[1]);
+  EXPECT_LE(r.key[1], r.key[2]);
+}
+
+}  // namespace
+}  // namespace s3d

@@ -1,0 +1,58 @@
+// The output is bit-identical for any thread count and band size.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <tbb/global_control.h>
+
+#include "tests/stereo/test_frames.h"
+
+namespace s3d {
+namespace {
+
+bool identical(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  for (int y = 0; y < a.rows; ++y)
+    if (std::memcmp(a.ptr(y), b.ptr(y), a.cols * a.elemSize()) != 0) return false;
+  return true;
+}
+
+TEST(Determinism, IdenticalForAnyThreadCountAndBandSize) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  const int w = 300, h = 97;
+  cv::Mat color(h, w, CV_32FC4), depth(h, w, CV_32FC1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      for (int c = 0; c < 4; ++c) color.ptr<float>(y)[x * 4 + c] = u(rng);
+      depth.at<float>(y, x) = (x / 17 + y / 13) % 3 == 0 ? 1.5f + u(rng) : 8.f + 20.f * u(rng);
+    }
+  StereoRig rig;
+  rig.focalPx = 400;
+  rig.convergence = 4;
+  const EyeView eyes[2] = {{"left", -0.5}, {"right", 0.5}};
+  ReprojectSettings s;
+  s.diagnostics = true;
+  std::vector<EyeResult> base;
+  for (int threads : {1, 2, 8}) {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+    for (int band : {1, 7, 16, 200}) {
+      s.bandRows = band;
+      ReprojectStats st;
+      auto r = reproject(color, depth, {}, rig, eyes, w - 20, s, &st);
+      if (base.empty()) {
+        base = std::move(r);
+        continue;
+      }
+      for (size_t e = 0; e < 2; ++e) {
+        EXPECT_TRUE(identical(r[e].color, base[e].color)) << threads << " threads, band " << band;
+        EXPECT_TRUE(identical(r[e].depth, base[e].depth));
+        EXPECT_TRUE(identical(r[e].pixelClass, base[e].pixelClass));
+        EXPECT_TRUE(identical(r[e].parallaxPx, base[e].parallaxPx));
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace s3d

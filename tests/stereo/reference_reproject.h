@@ -1,0 +1,17 @@
+#pragma once
+// A slow, obvious per-pixel reference of the item-buffer reprojector, written from the
+// algorithm's description (../shared/DESIGN.md) in double precision with one struct per
+// item and linear searches, to check the fast structure-of-arrays kernel against.
+
+#include <opencv2/core.hpp>
+
+#include "stereo/reproject.h"
+
+namespace s3d::test {
+
+// One eye: returns color (same channel count) and writes the class of every pixel.
+cv::Mat referenceReproject(const cv::Mat& color, const cv::Mat& depth, const DepthEncoding& enc,
+                           const StereoRig& rig, double k, int outWidth, HoleFill fill,
+                           Filter filter, cv::Mat* classes);
+
+}  // namespace s3d::test
