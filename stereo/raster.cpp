@@ -5,6 +5,10 @@
 #include <cstring>
 #include <limits>
 
+#if defined(__SSE__)
+#include <immintrin.h>
+#endif
+
 namespace s3d {
 
 namespace {
@@ -99,15 +103,50 @@ inline Float4 load4(const float* p) {
 }
 inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
 
-void sampleLinear4(float* dst, const float* src, const RasterRow& row) {
+// Output rows are written once and read much later: streaming stores skip the read for
+// ownership of every output cache line. Needs 16-byte alignment (else plain stores).
+inline void stream4(float* p, Float4 v) {
+#if defined(__SSE__)
+  _mm_stream_ps(p, __m128(v));
+#else
+  store4(p, v);
+#endif
+}
+
+// The hot case (RGBA float, linear filter): color and the eye's depth in one loop.
+void sampleLinear4(float* dst, const float* src, float* depthDst, const float* depthSrc,
+                   const RasterRow& row) {
   const size_t w = row.srcX.size();
   const int32_t* tap0 = row.tap0.data();
   const int32_t* tap1 = row.tap1.data();
   const float* weight = row.weight.data();
-  for (size_t x = 0; x < w; ++x) {
-    const Float4 a = load4(src + 4 * tap0[x]);
-    const Float4 b = load4(src + 4 * tap1[x]);
-    store4(dst + 4 * x, a + weight[x] * (b - a));
+  auto body = [&](auto store, auto storeDepth) {
+    for (size_t x = 0; x < w; ++x) {
+      const float t = weight[x];
+      const int32_t i0 = tap0[x], i1 = tap1[x];
+      const Float4 a = load4(src + 4 * i0);
+      const Float4 b = load4(src + 4 * i1);
+      store(dst + 4 * x, a + t * (b - a));
+      storeDepth(depthDst + x, depthSrc[t >= 0.5f ? i1 : i0]);  // nearest: no edge mixing
+    }
+  };
+  auto plainDepth = [](float* p, float v) { *p = v; };
+  if (reinterpret_cast<uintptr_t>(dst) % 16 == 0) {
+#if defined(__SSE__)
+    body([](float* p, Float4 v) { stream4(p, v); },
+         [](float* p, float v) {
+           int bits;
+           std::memcpy(&bits, &v, sizeof bits);
+           _mm_stream_si32(reinterpret_cast<int*>(p), bits);
+         });
+#else
+    body([](float* p, Float4 v) { store4(p, v); }, plainDepth);
+#endif
+#if defined(__SSE__)
+    _mm_sfence();  // order the streaming stores before the task hands its rows on
+#endif
+  } else {
+    body([](float* p, Float4 v) { store4(p, v); }, plainDepth);
   }
 }
 
@@ -156,17 +195,17 @@ void sampleCubic(float* dst, const float* src, int ch, int srcWidth, const Raste
 
 }  // namespace
 
-void sampleRow(float* dst, const float* src, int channels, int srcWidth, const RasterRow& row,
-               Filter filter) {
-  switch (filter) {
-    case Filter::Nearest: sampleNearestTaps(dst, src, channels, row); break;
-    case Filter::Cubic: sampleCubic(dst, src, channels, srcWidth, row); break;
-    case Filter::Linear:
-      if (channels == 4)
-        sampleLinear4(dst, src, row);
-      else
-        sampleLinear(dst, src, channels, row);
-      break;
+void sampleRow(float* dst, float* depthDst, const float* src, const float* depthSrc, int channels,
+               int srcWidth, const RasterRow& row, Filter filter) {
+  if (filter == Filter::Linear && channels == 4) {
+    sampleLinear4(dst, src, depthDst, depthSrc, row);
+  } else {
+    switch (filter) {
+      case Filter::Nearest: sampleNearestTaps(dst, src, channels, row); break;
+      case Filter::Cubic: sampleCubic(dst, src, channels, srcWidth, row); break;
+      case Filter::Linear: sampleLinear(dst, src, channels, row); break;
+    }
+    sampleNearest(depthDst, depthSrc, row);
   }
   if (!row.hasEmpty) return;
   for (size_t x = 0; x < row.cls.size(); ++x)

@@ -33,10 +33,11 @@ void rasterPositions(RasterRow& out, const ItemBuffer& items, bool diagnostics);
 void computeTaps(RasterRow& row, int srcWidth);
 
 // Samples `channels` interleaved floats per pixel from src (srcWidth pixels) at the taps
-// of `row` into dst (row.srcX.size() pixels, same channel count). Indices clamp at the
-// source edges. Pixels of class Empty are written as zero.
-void sampleRow(float* dst, const float* src, int channels, int srcWidth, const RasterRow& row,
-               Filter filter);
+// of `row` into dst (row.srcX.size() pixels, same channel count), and the eye's depth
+// (nearest pixel of depthSrc) into depthDst. Indices clamp at the source edges. Color of
+// Empty pixels is zero.
+void sampleRow(float* dst, float* depthDst, const float* src, const float* depthSrc, int channels,
+               int srcWidth, const RasterRow& row, Filter filter);
 
 // Nearest-pixel lookup of a single plane (the eye's depth): no mixing across depth edges.
 // The nearest source pixel is tap0 or tap1, whichever the weight is closer to.

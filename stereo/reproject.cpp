@@ -158,8 +158,8 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
         computeTaps(s.raster, srcW);
         clock.lap(ls, kRaster);
         EyeResult& r = out[e];
-        sampleRow(r.color.ptr<float>(y), color.ptr<float>(y), ch, srcW, s.raster, settings.filter);
-        sampleNearest(r.depth.ptr<float>(y), s.depthOut.data(), s.raster);
+        sampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), color.ptr<float>(y),
+                  s.depthOut.data(), ch, srcW, s.raster, settings.filter);
         clock.lap(ls, kSample);
         if (wantStats)
           for (uint8_t c : s.raster.cls) ++ls.classCounts[e][c];

@@ -2,7 +2,8 @@
 // both eyes of a 1920x1080 RGBA float frame + float depth, linear filter, stretch fill,
 // against two cv::remap (INTER_LINEAR, same image) and a memcpy of the same bytes
 // (source color + depth into each eye's color + depth), at 1 and 2 threads. Every
-// contender writes into buffers it reuses across iterations, as a sequence conversion does.
+// contender writes into buffers it reuses across iterations, as a sequence conversion does,
+// and touches them once before timing (page faults are expensive on this VM).
 // Run: build/tests/s3d_bench   (prints ratios after the table)
 #include <benchmark/benchmark.h>
 
@@ -67,6 +68,7 @@ void BM_StereoBothEyes(benchmark::State& state) {
   const s3d::EyeView eyes[2] = {{"left", -0.5}, {"right", 0.5}};
   const s3d::StereoRig r = rig();
   std::vector<s3d::EyeResult> out;  // reused: steady state of a sequence, as for the baselines
+  s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, {});  // first touch of the pages
   for (auto _ : state) {
     s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, {});
     benchmark::DoNotOptimize(out[0].color.data);
@@ -84,6 +86,8 @@ void BM_TwoRemaps(benchmark::State& state) {
   }
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kW; ++x) mapY.at<float>(y, x) = float(y);
+  for (int e = 0; e < 2; ++e)  // first touch of the pages
+    cv::remap(f.color, out[e], mapX[e], mapY, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   for (auto _ : state) {
     for (int e = 0; e < 2; ++e) {
       cv::remap(f.color, out[e], mapX[e], mapY, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
@@ -97,9 +101,9 @@ void BM_MemcpySameBytes(benchmark::State& state) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
   const auto& f = frame();
   cv::Mat color[2], depth[2];
-  for (int e = 0; e < 2; ++e) {
-    color[e].create(kH, kW, CV_32FC4);
-    depth[e].create(kH, kW, CV_32FC1);
+  for (int e = 0; e < 2; ++e) {  // allocated and touched once
+    color[e] = cv::Mat::zeros(kH, kW, CV_32FC4);
+    depth[e] = cv::Mat::zeros(kH, kW, CV_32FC1);
   }
   for (auto _ : state) {
     tbb::parallel_for(tbb::blocked_range<int>(0, kH, 16), [&](const tbb::blocked_range<int>& rows) {
