@@ -8,8 +8,10 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
+#include "cli/huge_page_allocator.h"
 
 int main(int argc, char** argv) {
+  cv::Mat::setDefaultAllocator(s3d::cli::hugePageAllocator());
   CLI::App app{"s3d: stereo 3D from rendered frames (color + depth) by scanline reprojection"};
   app.require_subcommand(1);
   const std::vector<s3d::cli::Command> commands = {

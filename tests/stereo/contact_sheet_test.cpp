@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/stereo/image_checks.h"
+
 namespace s3d {
 namespace {
 
@@ -14,22 +16,8 @@ cv::Mat flat(int rows, int cols, cv::Vec3b c) {
   return cv::Mat(rows, cols, CV_8UC3, cv::Scalar(c[0], c[1], c[2]));
 }
 
-bool allEqual(const cv::Mat& rgb, cv::Vec3b c) {
-  for (int y = 0; y < rgb.rows; ++y)
-    for (int x = 0; x < rgb.cols; ++x)
-      if (rgb.at<cv::Vec3b>(y, x) != c) return false;
-  return true;
-}
-
-int brightPixels(const cv::Mat& rgb) {
-  int n = 0;
-  for (int y = 0; y < rgb.rows; ++y)
-    for (int x = 0; x < rgb.cols; ++x) {
-      const cv::Vec3b p = rgb.at<cv::Vec3b>(y, x);
-      n += p[0] > 200 && p[1] > 200 && p[2] > 200;
-    }
-  return n;
-}
+using test::allEqual;
+int brightPixels(const cv::Mat& rgb) { return test::countTextPixels(rgb); }
 
 TEST(ContactSheet, SizeFollowsTheGridOfLabelledTiles) {
   const cv::Mat img = flat(10, 20, {200, 0, 0});  // 2:1, scaled to 40 x 20

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/stereo/image_checks.h"
+
 namespace s3d {
 namespace {
 
@@ -21,23 +23,8 @@ cv::Mat parallaxRow(std::vector<float> d) {
   return cv::Mat(1, static_cast<int>(d.size()), CV_32F, d.data()).clone();
 }
 
-int countColor(const cv::Mat& rgb, cv::Vec3b c) {
-  int n = 0;
-  for (int y = 0; y < rgb.rows; ++y)
-    for (int x = 0; x < rgb.cols; ++x) n += rgb.at<cv::Vec3b>(y, x) == c;
-  return n;
-}
-
-// Pixels bright on all channels: the legend's white text (and white tick marks).
-int countTextPixels(const cv::Mat& rgb) {
-  int n = 0;
-  for (int y = 0; y < rgb.rows; ++y)
-    for (int x = 0; x < rgb.cols; ++x) {
-      const cv::Vec3b p = rgb.at<cv::Vec3b>(y, x);
-      n += p[0] > 200 && p[1] > 200 && p[2] > 200;
-    }
-  return n;
-}
+using test::countColor;
+using test::countTextPixels;
 
 TEST(Diagnostics, PixelClassColorsAreTheDocumentedFlatColors) {
   EXPECT_EQ(pixelClassColor(PixelClass::Source), cv::Vec3b(64, 64, 64));
