@@ -44,6 +44,7 @@ ImageToWrite eyeImage(const ConvertedFrame& f, size_t eye, bool withDepth) {
   img.channels = f.input.colorChannels;
   img.transfer = f.input.transfer;
   if (withDepth) img.depth = f.eyes[eye].depth;
+  img.attributes = {{"view", f.rig.eyes[eye].name}};  // OpenEXR's single-view attribute
   return img;
 }
 
