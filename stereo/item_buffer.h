@@ -27,9 +27,13 @@ struct ItemBuffer {
   int width = 0;  // output width W; the buffer has W + 2 bins
   std::vector<float> newX, oldX, key, shift;
   std::vector<uint8_t> cls;
-  std::vector<float> link;  // 1 or 0; float so that the raster's selects vectorize
+  std::vector<float> link;  // 1 or 0 (float: the raster's selects vectorize); 4 zeros of padding
+  // Per link: d oldX / d newX between the bin's item and the next (the raster's
+  // interpolation slope), 1 where unlinked (an edge item extrapolates with slope 1).
+  std::vector<float> slope;
   std::vector<int32_t> srcBin;  // scatter scratch, per source pixel
-  std::vector<float> srcNewX;
+  std::vector<float> srcNewX, srcShift;
+  std::vector<uint8_t> runStart;
 };
 
 // The class of bin j.
@@ -38,7 +42,8 @@ inline PixelClass binClass(const ItemBuffer& items, int j) {
                                                                          : PixelClass::Empty;
 }
 
-// Resizes to W + 2 bins and empties every bin (key = +inf, class Source, no links).
+// Resizes to W + 2 bins and empties every bin (key = +inf, class Source). Links and slopes
+// are left stale: linkItems writes all of them.
 void clearItems(ItemBuffer& items, int outWidth);
 
 // Scatters one source row: source pixel i (center i + 0.5) lands at

@@ -19,9 +19,12 @@ struct RasterRow {
   std::vector<float> srcX;
   std::vector<float> shift;      // only when asked for (diagnostics)
   std::vector<uint8_t> cls;      // only when asked for, or when some pixel is Empty
-  std::vector<int32_t> tap0;     // first source pixel of the filter footprint (clamped)
-  std::vector<int32_t> tap1;     // second (linear), clamped; cubic clamps at sampling
-  std::vector<float> weight;     // fractional offset in [0, 1)
+  // Linear taps of the position clamped to [1/2, srcWidth - 1/2] (the same samples as
+  // clamped indices); cubic derives its own footprint from srcX.
+  std::vector<int32_t> tap0;     // first source pixel, as an offset in floats (pixel * channels)
+  std::vector<int32_t> tap1;     // the next pixel (the same at the last pixel), as an offset
+  std::vector<float> weight;     // weight of tap1, in [0, 1)
+  std::vector<int32_t> nearest;  // the source pixel containing srcX (clamped): nearest filter
   bool hasEmpty = false;         // some pixel is of class Empty
 };
 
@@ -29,8 +32,14 @@ struct RasterRow {
 // pixels get srcX = 0.5 and shift 0; when there are any, cls is always filled.
 void rasterPositions(RasterRow& out, const ItemBuffer& items, bool diagnostics);
 
-// Computes the taps and weights of `row` for a source row of srcWidth pixels.
-void computeTaps(RasterRow& row, int srcWidth);
+// The raster of the source's own view (k = 0): output pixel x shows source pixel
+// x + marginPx at its center, so every filter returns the pixel itself; all pixels are
+// Source with shift 0, whatever their depth (an invalid one is not a hole in its own view).
+void rasterIdentity(RasterRow& out, int outWidth, int marginPx, bool diagnostics);
+
+// Computes the taps and weights of `row` for a source row of srcWidth pixels of `channels`
+// interleaved floats.
+void computeTaps(RasterRow& row, int srcWidth, int channels);
 
 // Samples `channels` interleaved floats per pixel from src (srcWidth pixels) at the taps
 // of `row` into dst (row.srcX.size() pixels, same channel count), and the eye's depth
@@ -40,7 +49,6 @@ void sampleRow(float* dst, float* depthDst, const float* src, const float* depth
                int srcWidth, const RasterRow& row, Filter filter);
 
 // Nearest-pixel lookup of a single plane (the eye's depth): no mixing across depth edges.
-// The nearest source pixel is tap0 or tap1, whichever the weight is closer to.
 void sampleNearest(float* dst, const float* src, const RasterRow& row);
 
 }  // namespace s3d

@@ -149,13 +149,17 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
       clock.lap(ls, kDecode);
       for (size_t e = 0; e < nEyes; ++e) {
         const float k = float(eyes[e].k);
-        clearItems(s.items, outWidth);
-        scatterItems(s.items, s.dPx.data(), s.key.data(), srcW, margin, k);
-        clock.lap(ls, kScatter);
-        resolveHoles(s.items, settings.fill);
-        clock.lap(ls, kFill);
-        rasterPositions(s.raster, s.items, diag || wantStats);
-        computeTaps(s.raster, srcW);
+        if (k == 0.f) {  // the source's own view: nothing moves, nothing to fill
+          rasterIdentity(s.raster, outWidth, margin, diag || wantStats);
+        } else {
+          clearItems(s.items, outWidth);
+          scatterItems(s.items, s.dPx.data(), s.key.data(), srcW, margin, k);
+          clock.lap(ls, kScatter);
+          resolveHoles(s.items, settings.fill);
+          clock.lap(ls, kFill);
+          rasterPositions(s.raster, s.items, diag || wantStats);
+        }
+        computeTaps(s.raster, srcW, ch);
         clock.lap(ls, kRaster);
         EyeResult& r = out[e];
         sampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), color.ptr<float>(y),

@@ -37,7 +37,7 @@ TEST(Agreement, FastKernelMatchesSlowReference) {
     randomScene(rng, w, h, color, disp);
     for (HoleFill fill : {HoleFill::Stretch, HoleFill::Mirror, HoleFill::None}) {
       for (Filter filter : {Filter::Nearest, Filter::Linear, Filter::Cubic}) {
-        for (double k : {-0.5, 0.5, 1.0}) {
+        for (double k : {-0.5, 0.0, 0.5, 1.0}) {
           ReprojectSettings s;
           s.fill = fill;
           s.filter = filter;

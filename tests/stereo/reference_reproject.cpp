@@ -50,6 +50,14 @@ cv::Mat referenceReproject(const cv::Mat& color, const cv::Mat& depth, const Dep
   for (int y = 0; y < h; ++y) {
     decodeDepthRow({d.data(), key.data(), z.data(), nullptr}, depth.ptr<float>(y), srcW, y, srcW,
                    h, enc, rig);
+    if (k == 0) {  // the source's own view: a copy, every pixel Source (invalid ones too)
+      for (int x = 0; x < W; ++x) {
+        for (int q = 0; q < ch; ++q)
+          out.ptr<float>(y)[x * ch + q] = color.ptr<float>(y)[(x + margin) * ch + q];
+        if (classes) classes->at<uint8_t>(y, x) = uint8_t(PixelClass::Source);
+      }
+      continue;
+    }
     // bins[b + 1] for b in [-1, W]
     std::vector<std::optional<Item>> bins(size_t(W) + 2);
     for (int b = -1; b <= W; ++b) {

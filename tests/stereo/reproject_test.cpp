@@ -186,6 +186,28 @@ TEST(Reproject, SeparationClampsEngageExactlyBeyondTheirLimits) {
   }
 }
 
+TEST(Reproject, SourcesOwnViewIsTheSourceEvenWhereDepthIsInvalid) {
+  const int w = 40, margin = 4;
+  cv::Mat disp = test::depthFromFunction(w + 2 * margin, 2, [](int x, int) {
+    return x % 7 == 3 ? std::nanf("") : 0.25f * float(x % 5);
+  });
+  const cv::Mat color = rampColor(w + 2 * margin, 2);
+  for (Filter f : {Filter::Nearest, Filter::Linear, Filter::Cubic}) {
+    ReprojectSettings s;
+    s.filter = f;
+    EyeResult r = reprojectOne(color, disp, test::disparityEncoding(), {}, 0.0, w, s);
+    for (int y = 0; y < 2; ++y)
+      for (int x = 0; x < w; ++x) {
+        const int i = x + margin;
+        ASSERT_EQ(r.color.at<float>(y, x), color.at<float>(y, i)) << "x=" << x;
+        ASSERT_EQ(r.pixelClass.at<uint8_t>(y, x), uint8_t(PixelClass::Source)) << "x=" << x;
+        const bool invalid = i % 7 == 3;
+        EXPECT_EQ((r.flags.at<uint8_t>(y, x) & kFlagInvalid) != 0, invalid);
+        EXPECT_EQ(r.depth.at<float>(y, x), invalid ? 0.f : 0.25f * float(i % 5)) << "x=" << x;
+      }
+  }
+}
+
 TEST(Reproject, StatsCountClassesClampsAndParallaxRange) {
   StereoRig rig;
   rig.dBackPx = 3;
