@@ -19,6 +19,10 @@ double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+// An explicit empty DateTime keeps OIIO from stamping the write time into the file (EXR
+// capDate, TIFF DateTime): reproducible bytes, which resume and farm checks rely on.
+const std::pair<std::string, std::string> kNoTimestamp{"DateTime", ""};
+
 bool isExr(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -44,7 +48,7 @@ ImageToWrite eyeImage(const ConvertedFrame& f, size_t eye, bool withDepth) {
   img.channels = f.input.colorChannels;
   img.transfer = f.input.transfer;
   if (withDepth) img.depth = f.eyes[eye].depth;
-  img.attributes = {{"view", f.rig.eyes[eye].name}};  // OpenEXR's single-view attribute
+  img.attributes = {{"view", f.rig.eyes[eye].name}, kNoTimestamp};  // OpenEXR's view attribute
   return img;
 }
 
@@ -86,6 +90,19 @@ void checkOutputPattern(const std::string& pattern, bool sequence) {
                       "' must not hold a frame field (# or %04d)");
 }
 
+void reprojectFrame(ConvertedFrame& f, const StereoOptions& opts, const ReprojectSettings& settings) {
+  f.rig = resolveFrameRig(opts, f.input.color.cols, f.input.depthCodeMax, f.input.attributes,
+                          f.colorFile, f.frame);
+  const auto start = Clock::now();
+  f.stats = {};
+  reproject(f.eyes, f.input.color, f.input.depth, f.rig.encoding, f.rig.rig, f.rig.eyes,
+            f.rig.outWidth, settings, settings.stats ? &f.stats : nullptr);
+  f.windowMasks.clear();
+  if (settings.diagnostics)
+    for (const EyeResult& eye : f.eyes) f.windowMasks.push_back(windowViolationMask(eye.parallaxPx));
+  f.times.convertMs = msSince(start);
+}
+
 ConvertedFrame convertFrame(const StereoOptions& opts, const FramePlan& plan, int frame,
                             const ReprojectSettings& settings) {
   ConvertedFrame f;
@@ -93,37 +110,53 @@ ConvertedFrame convertFrame(const StereoOptions& opts, const FramePlan& plan, in
   f.sequence = plan.sequence;
   const FrameSource src = frameSource(opts, plan, frame);
   f.colorFile = src.colorPath;
-
-  auto start = Clock::now();
+  const auto start = Clock::now();
   f.input = readFrame(src);
   f.times.readMs = msSince(start);
-
-  f.rig = resolveFrameRig(opts, f.input.color.cols, f.input.depthCodeMax, f.input.attributes,
-                          src.colorPath, frame);
-  start = Clock::now();
-  f.eyes = reproject(f.input.color, f.input.depth, f.rig.encoding, f.rig.rig, f.rig.eyes,
-                     f.rig.outWidth, settings, settings.stats ? &f.stats : nullptr);
-  if (settings.diagnostics)
-    for (const EyeResult& eye : f.eyes) f.windowMasks.push_back(windowViolationMask(eye.parallaxPx));
-  f.times.convertMs = msSince(start);
+  reprojectFrame(f, opts, settings);
   return f;
+}
+
+void packLayout(ConvertedFrame& f, Layout layout) {
+  if (layout == Layout::Separate || layout == Layout::StereoExr) return;
+  const auto start = Clock::now();
+  const cv::Mat& left = f.eyes.at(0).color;
+  const cv::Mat& right = f.eyes.at(1).color;
+  const cv::Mat pair[] = {left, right};
+  switch (layout) {
+    // Full-size packing is a concatenation: into the reused buffer, same values as stereo's.
+    case Layout::Sbs: cv::hconcat(pair, 2, f.packed); break;
+    case Layout::Tb: cv::vconcat(pair, 2, f.packed); break;
+    case Layout::SbsHalf: f.packed = sideBySide(left, right, true); break;
+    case Layout::TbHalf: f.packed = topBottom(left, right, true); break;
+    case Layout::Anaglyph:
+      f.packed = anaglyphDubois(linearRgb(left, f.input.transfer), linearRgb(right, f.input.transfer));
+      break;
+    default: break;
+  }
+  f.times.convertMs += msSince(start);
+}
+
+std::vector<std::string> layoutFiles(Layout layout, const std::string& pattern, int frame,
+                                     const std::vector<EyeView>& eyes) {
+  if (layout != Layout::Separate) return {expandPattern(pattern, frame)};
+  std::vector<std::string> files;
+  for (const EyeView& eye : eyes) files.push_back(expandPattern(pattern, frame, eye.name));
+  return files;
 }
 
 void writeLayout(ConvertedFrame& f, Layout layout, const std::string& pattern,
                  std::optional<PixelType> type) {
+  if (f.packed.empty()) packLayout(f, layout);
   const auto start = Clock::now();
   const int frame = f.frame;
   // One file for both eyes (every layout but separate): the pattern has no view field.
   const std::string path = layout == Layout::Separate ? "" : expandPattern(pattern, frame);
-  auto packed = [&](const cv::Mat& pixels) {
-    ImageToWrite img;
-    img.pixels = pixels;
-    img.channels = f.input.colorChannels;
-    img.transfer = f.input.transfer;
-    writeImage(path, img, frame, type);
-  };
-  const cv::Mat* left = f.eyes.size() == 2 ? &f.eyes[0].color : nullptr;
-  const cv::Mat* right = f.eyes.size() == 2 ? &f.eyes[1].color : nullptr;
+  ImageToWrite packed;
+  packed.pixels = f.packed;
+  packed.channels = f.input.colorChannels;
+  packed.transfer = f.input.transfer;
+  packed.attributes = {kNoTimestamp};
   switch (layout) {
     case Layout::Separate:
       for (size_t i = 0; i < f.eyes.size(); ++i)
@@ -134,19 +167,12 @@ void writeLayout(ConvertedFrame& f, Layout layout, const std::string& pattern,
       writeStereoExr(path, eyeImage(f, 0, true), eyeImage(f, 1, true), frame,
                      type.value_or(PixelType::Half));
       break;
-    case Layout::Sbs: packed(sideBySide(*left, *right, false)); break;
-    case Layout::SbsHalf: packed(sideBySide(*left, *right, true)); break;
-    case Layout::Tb: packed(topBottom(*left, *right, false)); break;
-    case Layout::TbHalf: packed(topBottom(*left, *right, true)); break;
-    case Layout::Anaglyph: {
-      ImageToWrite img;
-      img.pixels = anaglyphDubois(linearRgb(*left, f.input.transfer),
-                                  linearRgb(*right, f.input.transfer));
-      img.channels = {"R", "G", "B"};
-      img.transfer = Transfer::Linear;
-      writeImage(path, img, frame, type);
+    case Layout::Anaglyph:
+      packed.channels = {"R", "G", "B"};
+      packed.transfer = Transfer::Linear;
+      writeImage(path, packed, frame, type);
       break;
-    }
+    default: writeImage(path, packed, frame, type); break;
   }
   f.times.writeMs = msSince(start);
 }

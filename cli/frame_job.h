@@ -45,6 +45,9 @@ struct ConvertedFrame {
   std::vector<cv::Mat> windowMasks; // per eye, CV_8U; only with settings.diagnostics
   ReprojectStats stats;             // only with settings.stats
   FrameTimes times;
+  // Output staging, reused from frame to frame when a pipeline recycles the ConvertedFrame:
+  cv::Mat packed;   // both eyes in a one-file layout (packLayout)
+  cv::Mat display;  // CV_8UC3 display picture for a video output
 };
 
 // Reads frame `frame` of the plan and synthesizes its eyes. IoError from io propagates
@@ -52,10 +55,26 @@ struct ConvertedFrame {
 ConvertedFrame convertFrame(const StereoOptions& opts, const FramePlan& plan, int frame,
                             const ReprojectSettings& settings);
 
+// Synthesizes the eyes of f.input (already read; f.frame and f.colorFile set) into f.eyes,
+// reusing f.eyes' planes when they have the right size, and records f.times.convertMs.
+// Throws OptionError (rig) naming the file and frame.
+void reprojectFrame(ConvertedFrame& f, const StereoOptions& opts, const ReprojectSettings& settings);
+
+// Packs both eyes into f.packed for the one-file layouts sbs, sbs-half, tb, tb-half and
+// anaglyph (linear RGB), reusing f.packed's buffer for sbs and tb; nothing for separate and
+// stereo-exr. Adds its time to f.times.convertMs.
+void packLayout(ConvertedFrame& f, Layout layout);
+
+// Every file that writeLayout writes for `frame` (one per eye for separate, else one).
+std::vector<std::string> layoutFiles(Layout layout, const std::string& outputPattern, int frame,
+                                     const std::vector<EyeView>& eyes);
+
 // Writes the frame's eyes as `layout` to the expanded `outputPattern` and records the
 // write time in f.times. type: nullopt = from the extension (Half for stereo-exr).
 // Separate files keep all source channels plus the eye's depth as Z (EXR only); the packed
-// layouts drop depth; the anaglyph is linear RGB.
+// layouts drop depth (f.packed is used when packLayout filled it); the anaglyph is linear RGB.
+// No file gets a time stamp (OIIO would add the write time as DateTime / EXR capDate), so
+// the same input gives the same bytes: a resumed farm run equals an uninterrupted one.
 void writeLayout(ConvertedFrame& f, Layout layout, const std::string& outputPattern,
                  std::optional<PixelType> type);
 

@@ -243,8 +243,35 @@ void validateStereoOptions(const StereoOptions& o) {
     throw OptionError("--min-z needs a metric depth kind (z, distance, zbuffer, inverse), not disparity");
 }
 
+bool isVideoFile(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos || path.find('/', dot) != std::string::npos) return false;
+  const std::string ext = lower(path.substr(dot));
+  for (const char* v : {".mp4", ".mov", ".mkv", ".avi", ".webm", ".m4v", ".mpg", ".mpeg", ".mxf",
+                        ".ts", ".wmv", ".flv"})
+    if (ext == v) return true;
+  return false;
+}
+
 FramePlan planFrames(const StereoOptions& o) {
   FramePlan plan;
+  if (isVideoFile(o.colorPath)) {
+    if (o.packed == PackedDepth::None && o.depthPath.empty())
+      throw OptionError("the color input '" + o.colorPath +
+                        "' is a video: give --depth DEPTH_VIDEO or --packed sbs|tb");
+    if (o.packed != PackedDepth::None && !o.depthPath.empty())
+      throw OptionError("--packed holds the depth in the color video: drop --depth '" +
+                        o.depthPath + "'");
+    if (!o.depthPath.empty() && !isVideoFile(o.depthPath))
+      throw OptionError("the color input is a video: --depth '" + o.depthPath +
+                        "' must be a video too");
+    plan.sequence = plan.video = true;
+    plan.toEnd = !o.framesGiven;
+    plan.frames = o.frames;
+    return plan;
+  }
+  if (o.packed != PackedDepth::None)
+    throw OptionError("--packed is for a video input; '" + o.colorPath + "' is not one");
   plan.sequence = hasFrameField(o.colorPath) || (!o.depthPath.empty() && hasFrameField(o.depthPath));
   if (plan.sequence && !o.framesGiven)
     throw OptionError("the input '" + (hasFrameField(o.colorPath) ? o.colorPath : o.depthPath) +

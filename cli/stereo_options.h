@@ -15,6 +15,7 @@
 #include <tbb/global_control.h>
 
 #include "io/image_io.h"
+#include "io/video.h"
 #include "stereo/depth.h"
 #include "stereo/reproject.h"
 #include "stereo/rig.h"
@@ -57,6 +58,7 @@ struct StereoOptions {
   std::string depthChannel;  // empty: io's default search
   std::vector<int> frames;   // from --frames; empty when not given
   bool framesGiven = false;
+  PackedDepth packed = PackedDepth::None;  // a video with color and depth in one picture
 
   // Rig; nullopt = from the file's s3d:* attributes (a flag overrides the file).
   std::optional<double> fovDeg;       // horizontal, of the output width
@@ -117,10 +119,19 @@ CLI::Option* addEnumOption(CLI::App& app, const std::string& flags, T& target,
 // with disparity). Throws OptionError. Commands call it once, before the first frame.
 void validateStereoOptions(const StereoOptions& opts);
 
+// True when the path names a video container by its extension (.mp4 .mov .mkv .avi .webm
+// .m4v .mpg .mpeg .mxf .ts .wmv .flv; case-insensitive).
+bool isVideoFile(const std::string& path);
+
 // The frames to run. A single file (no frame field in --color / --depth) runs once as frame 0
-// and rejects --frames; a pattern requires --frames. Throws OptionError.
+// and rejects --frames; a pattern requires --frames. A video (--color names a video file)
+// numbers its frames from 0: --frames selects from them, without it the plan is open-ended
+// (frames empty, toEnd: the caller lists the container's frames and reads on to the end).
+// A video needs --depth naming a depth video or --packed. Throws OptionError.
 struct FramePlan {
-  bool sequence = false;
+  bool sequence = false;  // outputs carry frame numbers (an image sequence or a video)
+  bool video = false;     // the input is a video file (frames are read in decode order)
+  bool toEnd = false;     // video without --frames
   std::vector<int> frames;
 };
 FramePlan planFrames(const StereoOptions& opts);

@@ -2,4 +2,4 @@
 file(GLOB S3D_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(s3d_io STATIC ${S3D_IO_SOURCES})
 target_include_directories(s3d_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(s3d_io PUBLIC opencv_core OpenImageIO::OpenImageIO OpenEXR::OpenEXR)
+target_link_libraries(s3d_io PUBLIC opencv_core opencv_videoio OpenImageIO::OpenImageIO OpenEXR::OpenEXR)

@@ -1,0 +1,58 @@
+#include "batch_test_support.h"
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+extern char** environ;
+
+namespace s3d::test {
+
+void writeSequence(const fs::path& dir, int first, int count, int width, int height) {
+  for (int n = first; n < first + count; ++n) {
+    char name[32];
+    std::snprintf(name, sizeof name, "seq.%04d.exr", n);
+    writeExrFrame(dir / name, makeFrame(width, height, 10, 4 + float(n % 5)));
+  }
+}
+
+std::map<std::string, std::string> folderBytes(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const std::string& name : filesBelow(dir)) {
+    std::ifstream in(dir / name, std::ios::binary);
+    std::ostringstream os;
+    os << in.rdbuf();
+    files[name] = os.str();
+  }
+  return files;
+}
+
+void expectSameFolders(const fs::path& a, const fs::path& b) {
+  const auto fa = folderBytes(a), fb = folderBytes(b);
+  EXPECT_EQ(filesBelow(a), filesBelow(b));
+  EXPECT_FALSE(fa.empty()) << a << " is empty";
+  for (const auto& [name, bytes] : fa) {
+    const auto it = fb.find(name);
+    if (it == fb.end()) continue;  // reported by the names check
+    EXPECT_TRUE(bytes == it->second) << name << " differs between " << a << " and " << b;
+  }
+}
+
+nlohmann::json readJsonFile(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+pid_t startS3d(const std::string& args) {
+  const std::string cmd = "exec " + q(S3D_BINARY) + " " + args + " >/dev/null 2>&1";
+  const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
+  pid_t pid = -1;
+  if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
+    return -1;
+  return pid;
+}
+
+}  // namespace s3d::test

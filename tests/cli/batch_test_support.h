@@ -1,0 +1,35 @@
+#pragma once
+// Helpers for the batch tests of `s3d convert`: sequences of small frames, byte-for-byte
+// comparison of output folders, the run summary, and a conversion run in the background
+// (to be killed).
+
+#include <sys/types.h>
+
+#include <map>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_test_support.h"
+
+namespace s3d::test {
+
+// Writes `count` float EXR frames dir/seq.<first..>.exr (4-digit numbers) of width x height;
+// frame n has its box at depth 4 + n % 5, so every frame differs.
+void writeSequence(const fs::path& dir, int first, int count, int width = 64, int height = 32);
+
+// The input pattern of writeSequence.
+inline std::string seqPattern(const fs::path& dir) { return (dir / "seq.####.exr").string(); }
+
+// Every file below `dir` (relative path -> bytes).
+std::map<std::string, std::string> folderBytes(const fs::path& dir);
+
+// Checks that two folders hold the same file names with identical bytes.
+void expectSameFolders(const fs::path& a, const fs::path& b);
+
+nlohmann::json readJsonFile(const fs::path& p);
+
+// `s3d args` started in the background with stdout/stderr to /dev/null; returns its pid.
+pid_t startS3d(const std::string& args);
+
+}  // namespace s3d::test

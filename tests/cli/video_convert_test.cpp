@@ -1,0 +1,112 @@
+// End-to-end tests of `s3d convert` with videos: an image sequence into a side-by-side
+// video, a color video + depth video (and a packed RGBD video) into image sequences, with
+// --frames selecting from the video's frames (numbered from 0).
+#include <opencv2/videoio.hpp>
+
+#include "batch_test_support.h"
+#include "io/video.h"
+
+namespace s3d::test {
+namespace {
+
+class VideoConvert : public CliTest {
+ protected:
+  // A 10-frame 64x32 color video (a moving bright bar on a ramp) and an 8-bit depth video
+  // (near box codes 200 on far codes 20), both lossless FFV1 in .mkv.
+  void writeVideos() {
+    VideoWriter color((dir_ / "color.mkv").string(), {64, 32}, 24, "FFV1");
+    VideoWriter depth((dir_ / "depth.mkv").string(), {64, 32}, 24, "FFV1");
+    VideoWriter packed((dir_ / "packed.mkv").string(), {128, 32}, 24, "FFV1");
+    for (int n = 0; n < 10; ++n) {
+      cv::Mat c(32, 64, CV_8UC3), d(32, 64, CV_8UC3, cv::Scalar::all(20));
+      for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 64; ++x)
+          c.at<cv::Vec3b>(y, x) = {uchar(x * 3), uchar(y * 6), uchar(x == 10 + n ? 255 : 60)};
+      d(cv::Rect(24, 8, 16, 16)).setTo(cv::Scalar::all(200));
+      color.write(c, n);
+      depth.write(d, n);
+      cv::Mat both;
+      cv::hconcat(c, d, both);
+      packed.write(both, n);
+    }
+    color.close();
+    depth.close();
+    packed.close();
+  }
+  static std::vector<std::string> pngs(const std::vector<int>& frames) {
+    std::vector<std::string> names;
+    for (const char* eye : {"left", "right"})
+      for (int f : frames) {
+        char name[32];
+        std::snprintf(name, sizeof name, "%s.%04d.png", eye, f);
+        names.push_back(name);
+      }
+    return names;
+  }
+  const std::string depthFlags =
+      " --depth-kind inverse --near 1 --far 100 --fov 60 --interaxial 0.1 --convergence 8";
+};
+
+TEST_F(VideoConvert, SequenceBecomesASideBySideVideo) {
+  writeSequence(dir_ / "in", 1, 6);
+  const fs::path video = dir_ / "out" / "pair.mkv";
+  const RunResult r = runS3d("convert --color " + q(seqPattern(dir_ / "in")) + kRigFlags +
+                             " --frames 1-6 --layout sbs -o " + q(video));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(filesBelow(dir_ / "out"), std::vector<std::string>{"pair.mkv"}) << "no temporary left";
+  cv::VideoCapture cap(video.string(), cv::CAP_FFMPEG);
+  ASSERT_TRUE(cap.isOpened());
+  int frames = 0;
+  for (cv::Mat picture; cap.read(picture); ++frames) EXPECT_EQ(picture.size(), cv::Size(128, 32));
+  EXPECT_EQ(frames, 6);
+}
+
+TEST_F(VideoConvert, ColorAndDepthVideosBecomeASequence) {
+  writeVideos();
+  const RunResult r = runS3d("convert --color " + q(dir_ / "color.mkv") + " --depth " +
+                             q(dir_ / "depth.mkv") + depthFlags + " -o " +
+                             q(dir_ / "out" / "%V.####.png"));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(filesBelow(dir_ / "out"), pngs({0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  // The near box (depth code 200) moves apart in the two eyes; the far ramp nearly stays.
+  const cv::Mat left = readImage((dir_ / "out" / "left.0004.png").string(), 0).pixels;
+  const cv::Mat right = readImage((dir_ / "out" / "right.0004.png").string(), 0).pixels;
+  EXPECT_EQ(left.size(), cv::Size(64, 32));
+  EXPECT_GT(cv::norm(left, right, cv::NORM_INF), 0.0);
+}
+
+TEST_F(VideoConvert, FramesSelectFromTheVideoAndPackedDepthWorks) {
+  writeVideos();
+  const fs::path sep = dir_ / "sep", packed = dir_ / "packed";
+  RunResult r = runS3d("convert --color " + q(dir_ / "color.mkv") + " --depth " +
+                       q(dir_ / "depth.mkv") + depthFlags + " --frames 3-7x2 -o " +
+                       q(sep / "%V.####.png"));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(filesBelow(sep), pngs({3, 5, 7}));
+  r = runS3d("convert --color " + q(dir_ / "packed.mkv") + " --packed sbs" + depthFlags +
+             " --frames 3-7x2 -o " + q(packed / "%V.####.png"));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  // Lossless videos: the packed picture holds the same color and depth, so the same eyes.
+  expectSameFolders(sep, packed);
+}
+
+TEST_F(VideoConvert, FramesPastTheEndOfAVideoAreAnError) {
+  writeVideos();
+  const RunResult r = runS3d("convert --color " + q(dir_ / "color.mkv") + " --depth " +
+                             q(dir_ / "depth.mkv") + depthFlags + " --frames 8-12 -o " +
+                             q(dir_ / "out" / "%V.####.png"));
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("frame 10"), std::string::npos) << r.err;
+  EXPECT_EQ(filesBelow(dir_ / "out"), pngs({8, 9}));
+}
+
+TEST_F(VideoConvert, AVideoInputNeedsDepth) {
+  writeVideos();
+  const RunResult r = runS3d("convert --color " + q(dir_ / "color.mkv") + depthFlags + " -o " +
+                             q(dir_ / "out" / "%V.####.png"));
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("--packed"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace s3d::test
