@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 bash scripts/deps.sh
-bash scripts/build.sh
+bash scripts/build.sh s3d
 
 s3d=build/cli/s3d
 out=out/demo

@@ -1,13 +1,20 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages that s3d builds and runs with, only those that are missing.
-# Runs apt-get (as root, or through sudo) only when something is missing.
+# Installs Debian 12 packages, only those that are missing: by default the ones s3d builds and
+# runs with, or the packages named (scripts/slurm-deps.sh names the farm test's).
+# Runs apt-get (as root, or through password-less sudo) only when something is missing.
+# Exit codes: 0 all present (or installed), 1 something is missing and cannot be installed here.
 set -euo pipefail
 
-packages=(
-  cmake g++ ninja-build pkg-config
-  libtbb-dev libopencv-dev libopenimageio-dev openimageio-tools libopenexr-dev openexr
-  libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
-)
+name=${DEPS_NAME:-deps}
+if [ $# -gt 0 ]; then
+  packages=("$@")
+else
+  packages=(
+    cmake g++ ninja-build pkg-config
+    libtbb-dev libopencv-dev libopenimageio-dev openimageio-tools libopenexr-dev openexr
+    libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
+  )
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -17,18 +24,22 @@ for p in "${packages[@]}"; do
 done
 
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "deps: all ${#packages[@]} packages present"
+  echo "$name: all ${#packages[@]} packages present"
   exit 0
 fi
 
-echo "deps: installing ${missing[*]}"
+echo "$name: installing ${missing[*]}"
+if ! command -v apt-get >/dev/null; then
+  echo "$name: no apt-get here; install ${missing[*]} by hand" >&2
+  exit 1
+fi
 apt=(env DEBIAN_FRONTEND=noninteractive apt-get)
 if [ "$(id -u)" -ne 0 ]; then
-  if ! command -v sudo >/dev/null; then
-    echo "deps: need root (or sudo) to install: ${missing[*]}" >&2
+  if ! command -v sudo >/dev/null || ! sudo -n true 2>/dev/null; then
+    echo "$name: need root (or password-less sudo) to install: ${missing[*]}" >&2
     exit 1
   fi
-  apt=(sudo "${apt[@]}")
+  apt=(sudo -n "${apt[@]}")
 fi
 "${apt[@]}" update
 "${apt[@]}" install -y --no-install-recommends "${missing[@]}"
