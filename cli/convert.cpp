@@ -25,6 +25,7 @@
 #include "cli/run_summary.h"
 #include "cli/stats_json.h"
 #include "cli/stereo_options.h"
+#include "cli/temporal_stage.h"
 #include "cli/video_output.h"
 #include "io/sequence.h"
 
@@ -33,6 +34,7 @@ namespace {
 
 struct ConvertOptions {
   StereoOptions stereo;
+  TemporalOptions temporal;
   std::string output;  // pattern: %V / %v, # / %04d; or a video file
   std::optional<Layout> layout;
   std::optional<PixelType> pixelType;
@@ -84,6 +86,10 @@ int runConvert(ConvertOptions& o) {
   if (videoOut) checkVideoLayout(layout, eyes.size(), o.output);
   if (videoOut && o.keepGoing)
     throw OptionError("--keep-going cannot skip frames of a video output ('" + o.output + "')");
+  // Temporal state would need the frames already done re-read (see temporal_stage.h).
+  if (o.resume && o.temporal.any())
+    throw OptionError("--resume cannot rebuild the state of --smooth-depth / --auto-convergence "
+                      "from the frames already done: run without --resume (or per --chunk)");
 
   ReprojectSettings settings = o.stereo.settings;
   // Window violations need the parallax plane, so statistics imply the diagnostic planes.
@@ -121,7 +127,12 @@ int runConvert(ConvertOptions& o) {
     video.emplace(o.output, o.codec, o.fps.value_or(plan.video && input.videoFps() > 0 ? input.videoFps() : 24));
 
   PipelineStages stages;
-  stages.read = [&](int frame, ConvertedFrame& f) { return input.read(frame, f); };
+  TemporalState temporal;  // fresh for this run (a chunk is a run)
+  stages.read = [&](int frame, ConvertedFrame& f) {
+    if (!input.read(frame, f)) return false;
+    applyTemporal(f, temporal, o.temporal, o.stereo);  // serial, in frame order
+    return true;
+  };
   stages.convert = [&](ConvertedFrame& f) {
     reprojectFrame(f, o.stereo, settings);
     packLayout(f, layout);
@@ -137,6 +148,7 @@ int runConvert(ConvertOptions& o) {
   nlohmann::json frameStats = nlohmann::json::array();
   auto onDone = [&](const ConvertedFrame& f, const FrameFailure* failure) {
     if (!failure && !o.statsPath.empty()) frameStats.push_back(frameStatsJson(f));
+    if (!failure && f.autoConvergence) summary.autoConvergence.emplace_back(f.frame, *f.autoConvergence);
     progress.frameDone(f.frame, failure != nullptr, f.times.readMs, f.times.convertMs,
                        f.times.writeMs);
     if (failure && o.keepGoing)  // without --keep-going main reports the error
@@ -176,6 +188,7 @@ Command addConvertCommand(CLI::App& root) {
       "Exit codes: 0 all frames done, 1 an error stopped the run, 2 some frames failed "
       "(--keep-going)");
   addStereoOptions(*app, o->stereo);
+  addTemporalOptions(*app, o->temporal);
   addEnumOption(*app, "--packed", o->stereo.packed,
                 {{"sbs", PackedDepth::SideBySide}, {"tb", PackedDepth::TopBottom}},
                 "A video with color and depth in one picture: color left | depth right (sbs) "

@@ -93,6 +93,8 @@ void checkOutputPattern(const std::string& pattern, bool sequence) {
 void reprojectFrame(ConvertedFrame& f, const StereoOptions& opts, const ReprojectSettings& settings) {
   f.rig = resolveFrameRig(opts, f.input.color.cols, f.input.depthCodeMax, f.input.attributes,
                           f.colorFile, f.frame);
+  if (f.autoConvergence && !f.autoConvergence->disparity)
+    f.rig.rig.convergence = f.autoConvergence->value;
   const auto start = Clock::now();
   f.stats = {};
   reproject(f.eyes, f.input.color, f.input.depth, f.rig.encoding, f.rig.rig, f.rig.eyes,

@@ -35,6 +35,14 @@ struct FrameTimes {
   double readMs = 0, convertMs = 0, writeMs = 0;  // wall time of each step
 };
 
+// The convergence that --auto-convergence picked for a frame.
+struct AutoConvergenceUsed {
+  double value = 0;        // z_c in scene units, or (disparity) the parallax offset in px
+  bool disparity = false;
+  double framePercentile = 0;  // the frame's own percentile (z or px) before smoothing
+  bool cut = false;            // the smoothing restarted here
+};
+
 struct ConvertedFrame {
   int frame = 0;
   bool sequence = false;   // file names carry the frame number
@@ -44,6 +52,7 @@ struct ConvertedFrame {
   std::vector<EyeResult> eyes;      // one per rig.eyes
   std::vector<cv::Mat> windowMasks; // per eye, CV_8U; only with settings.diagnostics
   ReprojectStats stats;             // only with settings.stats
+  std::optional<AutoConvergenceUsed> autoConvergence;  // set by the serial read stage
   FrameTimes times;
   // Output staging, reused from frame to frame when a pipeline recycles the ConvertedFrame:
   cv::Mat packed;   // both eyes in a one-file layout (packLayout)
@@ -57,6 +66,7 @@ ConvertedFrame convertFrame(const StereoOptions& opts, const FramePlan& plan, in
 
 // Synthesizes the eyes of f.input (already read; f.frame and f.colorFile set) into f.eyes,
 // reusing f.eyes' planes when they have the right size, and records f.times.convertMs.
+// A metric f.autoConvergence replaces the rig's convergence.
 // Throws OptionError (rig) naming the file and frame.
 void reprojectFrame(ConvertedFrame& f, const StereoOptions& opts, const ReprojectSettings& settings);
 

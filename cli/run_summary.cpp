@@ -2,6 +2,8 @@
 
 #include <sys/resource.h>
 
+#include "cli/stats_json.h"
+
 namespace s3d::cli {
 namespace {
 
@@ -37,6 +39,15 @@ nlohmann::json runSummaryJson(const RunSummary& s) {
   j["threads"] = s.threads;
   if (!s.chunk.empty()) j["chunk"] = s.chunk;
   j["exit_code"] = s.exitCode;
+  if (!s.autoConvergence.empty()) {
+    nlohmann::json ac = nlohmann::json::array();
+    for (const auto& [frame, used] : s.autoConvergence) {
+      nlohmann::json e = autoConvergenceJson(used);
+      e["frame"] = frame;
+      ac.push_back(e);
+    }
+    j["auto_convergence"] = ac;
+  }
   return j;
 }
 

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -24,6 +25,8 @@ struct RunSummary {
   int threads = 0;
   std::string chunk;            // "I/N", empty without --chunk
   int exitCode = 0;             // 0 all done, 1 stopped by an error, 2 some frames failed
+  // With --auto-convergence: per done frame, in frame order, what it used.
+  std::vector<std::pair<int, AutoConvergenceUsed>> autoConvergence;
 };
 
 // The process's peak resident set so far (getrusage ru_maxrss), bytes.
@@ -32,7 +35,8 @@ long long peakRssBytes();
 // Keys: frames {selected, done, skipped, failed, not_run}, failures [{frame, file, message}],
 // wall_s, fps, stages_ms {read, convert, write: {total, per_frame}} (wall time of each stage,
 // summed over done frames; stages of different frames overlap), peak_rss_bytes, peak_rss_mb,
-// max_in_flight, threads, chunk (when given), exit_code.
+// max_in_flight, threads, chunk (when given), exit_code, and with --auto-convergence
+// auto_convergence [{frame, z_c | offset_px, frame_percentile, cut}].
 nlohmann::json runSummaryJson(const RunSummary& s);
 
 // A few lines for people: counts, time, fps, the stages' share, peak RSS.

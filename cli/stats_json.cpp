@@ -51,6 +51,14 @@ nlohmann::json reprojectStatsJson(const ReprojectStats& s) {
   return j;
 }
 
+nlohmann::json autoConvergenceJson(const AutoConvergenceUsed& a) {
+  nlohmann::json j;
+  j[a.disparity ? "offset_px" : "z_c"] = a.value;
+  j["frame_percentile"] = a.framePercentile;
+  j["cut"] = a.cut;
+  return j;
+}
+
 nlohmann::json frameStatsJson(const ConvertedFrame& f) {
   nlohmann::json j;
   j["frame"] = f.frame;
@@ -60,6 +68,8 @@ nlohmann::json frameStatsJson(const ConvertedFrame& f) {
   j.update(reprojectStatsJson(f.stats));
   for (size_t i = 0; i < f.windowMasks.size() && i < j["eyes"].size(); ++i)
     j["eyes"][i]["window_violation_px"] = cv::countNonZero(f.windowMasks[i]);
+  if (f.rig.encoding.kind != DepthKind::Disparity) j["convergence"] = f.rig.rig.convergence;
+  if (f.autoConvergence) j["auto_convergence"] = autoConvergenceJson(*f.autoConvergence);
   j["wall_ms"] = {{"read", f.times.readMs}, {"convert", f.times.convertMs},
                   {"write", f.times.writeMs}};
   return j;

@@ -17,8 +17,13 @@ namespace s3d::cli {
 // stages_ms {decode, scatter, ...} (CPU time summed over threads), reproject_wall_ms.
 nlohmann::json reprojectStatsJson(const ReprojectStats& stats);
 
+// What --auto-convergence used for a frame: z_c (metric) or offset_px (disparity),
+// frame_percentile (before smoothing), cut.
+nlohmann::json autoConvergenceJson(const AutoConvergenceUsed& a);
+
 // The record of one frame: frame, size {width, height}, source_size, everything of
 // reprojectStatsJson, each eye's window_violation_px (when diagnostics were computed),
+// convergence (the z_c used; metric kinds), auto_convergence (with --auto-convergence),
 // wall_ms {read, convert, write}.
 nlohmann::json frameStatsJson(const ConvertedFrame& f);
 

@@ -1,0 +1,89 @@
+#include "cli/temporal_stage.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <vector>
+
+namespace s3d::cli {
+namespace {
+
+// An EMA weight: a number in (0, 1].
+CLI::Validator weightCheck() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || end != text.c_str() + text.size() || !(v > 0 && v <= 1))
+          return "'" + text + "' is not a weight in (0, 1]";
+        return {};
+      },
+      "in (0, 1]");
+}
+
+}  // namespace
+
+void addTemporalOptions(CLI::App& app, TemporalOptions& t) {
+  app.add_option("--smooth-depth", t.smoothAlpha,
+                 "Smooth flickering depth over time: EMA weight of the new frame, in (0, 1] "
+                 "(in 1/z for metric depth; off by default)")
+      ->check(weightCheck());
+  auto* ac = app.add_option("--auto-convergence", t.autoPercentile,
+                            "Converge on this percentile of each frame's depth, smoothed over "
+                            "time (off by default)")
+                 ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--auto-convergence-alpha", t.autoAlpha,
+                 "EMA weight of the new frame for --auto-convergence, in (0, 1] (default 0.2)")
+      ->check(weightCheck())
+      ->needs(ac);
+  app.add_option("--auto-convergence-cut", t.autoCut,
+                 "A jump of the percentile by more than this (in 1/z, 1/scene units; pixels for "
+                 "disparity) is a cut: the smoothing restarts (default: never)")
+      ->check(CLI::PositiveNumber)
+      ->needs(ac);
+}
+
+void applyTemporal(ConvertedFrame& f, TemporalState& state, const TemporalOptions& t,
+                   const StereoOptions& opts) {
+  f.autoConvergence.reset();
+  if (!t.any()) return;
+  cv::Mat& depth = f.input.depth;
+  const FrameRig fr = resolveFrameRig(opts, f.input.color.cols, f.input.depthCodeMax,
+                                      f.input.attributes, f.colorFile, f.frame);
+  // The decoder is the one judge of validity; its depthOut is planar z (or parallax px).
+  cv::Mat planar(depth.size(), CV_32F), invalid(depth.size(), CV_8U);
+  std::vector<float> dPx(size_t(depth.cols)), key(size_t(depth.cols));
+  for (int y = 0; y < depth.rows; ++y) {
+    float* p = planar.ptr<float>(y);
+    uint8_t* bad = invalid.ptr<uint8_t>(y);
+    decodeDepthRow({dPx.data(), key.data(), p, bad}, depth.ptr<float>(y), depth.cols, y,
+                   depth.cols, depth.rows, fr.encoding, fr.rig);
+    for (int x = 0; x < depth.cols; ++x) {
+      bad[x] &= kFlagInvalid;
+      if (bad[x]) p[x] = std::nanf("");
+    }
+  }
+  const bool disparity = opts.depthKind == DepthKind::Disparity;
+  bool cut = false;
+  if (t.autoPercentile) {
+    const AutoConvergence a{*t.autoPercentile, t.autoAlpha, t.autoCut, disparity};
+    const ConvergencePick pick = updateAutoConvergence(state.convergence, planar, a, false);
+    cut = pick.cut;
+    if (pick.value)
+      f.autoConvergence = AutoConvergenceUsed{*pick.value, disparity, pick.framePercentile, cut};
+  }
+  if (t.smoothAlpha)
+    smoothDepth(depth, state.depth, invalid, depthSmoothingFor(opts.depthKind, *t.smoothAlpha),
+                cut);
+  if (f.autoConvergence && disparity && opts.disparityScale != 0) {
+    // d = scale * v: shifting the parallax by -offset px shifts the stored value by -offset/scale.
+    const float shift = float(f.autoConvergence->value / opts.disparityScale);
+    for (int y = 0; y < depth.rows; ++y) {
+      float* v = depth.ptr<float>(y);
+      const uint8_t* bad = invalid.ptr<uint8_t>(y);
+      for (int x = 0; x < depth.cols; ++x)
+        if (!bad[x]) v[x] -= shift;
+    }
+  }
+}
+
+}  // namespace s3d::cli
