@@ -219,16 +219,7 @@ Command addConvertCommand(CLI::App& root) {
            o->chunkText = t;
          },
          "Farm share I/N (1-based): the I-th of N contiguous parts of the selected frames")
-      ->check(CLI::Validator(
-          [](std::string& t) -> std::string {
-            try {
-              parseChunk(t);
-            } catch (const std::invalid_argument& e) {
-              return e.what();
-            }
-            return {};
-          },
-          "I/N"));
+      ->check(parsedCheck(parseChunk, "I/N"));
   app->add_flag("--resume", o->resume, "Skip frames whose output files all exist");
   app->add_flag("--keep-going", o->keepGoing,
                 "Report a bad frame and go on with the others (exit code 2)");

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/stereo_options.h"
 #include "io/image_io.h"
 #include "render/sample_scene.h"
 
@@ -75,12 +76,7 @@ Command addSampleCommand(CLI::App& root) {
   app->add_option("--overscan", c.overscanPx, "Extra columns on each side of the center view")
       ->check(CLI::Range(0, 1 << 14));
   app->add_option("--fov", c.fovDeg, "Horizontal field of view of the output width, degrees")
-      ->check(CLI::Validator(
-          [](std::string& t) -> std::string {
-            const double v = std::strtod(t.c_str(), nullptr);
-            return v > 0 && v < 180 ? "" : "'" + t + "' is not in (0, 180)";
-          },
-          "in (0, 180)"));
+      ->check(numberCheck([](double v) { return v > 0 && v < 180; }, "in (0, 180)"));
   app->add_option("--interaxial", c.interaxial, "Interaxial, metres")
       ->check(CLI::Range(0.0, 1e6));
   app->add_option("--convergence", c.convergence, "Convergence distance, metres")

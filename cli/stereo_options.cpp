@@ -33,33 +33,9 @@ std::string show(double v) {
   return os.str();
 }
 
-// A CLI11 check that the value is a number for which ok() holds; `range` names the rule.
-CLI::Validator numberCheck(std::function<bool(double)> ok, const std::string& range) {
-  return CLI::Validator(
-      [ok, range](std::string& text) -> std::string {
-        const auto v = toNumber(text);
-        if (!v || std::isnan(*v) || !ok(*v)) return "'" + text + "' is not " + range;
-        return {};
-      },
-      range);
-}
-
 bool finitePositive(double v) { return std::isfinite(v) && v > 0; }
 bool positive(double v) { return v > 0; }  // +inf allowed
 bool finiteNonNegative(double v) { return std::isfinite(v) && v >= 0; }
-
-CLI::Validator separationCheck() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        try {
-          parseSeparationLimit(text);
-        } catch (const std::invalid_argument& e) {
-          return e.what();
-        }
-        return {};
-      },
-      "off|display|<N>px|<N>%");
-}
 
 // Where a rig value came from, for messages.
 struct Sourced {
@@ -103,6 +79,29 @@ class AttributeReader {
 };
 
 }  // namespace
+
+CLI::Validator numberCheck(std::function<bool(double)> ok, const std::string& range) {
+  return CLI::Validator(
+      [ok, range](std::string& text) -> std::string {
+        const auto v = toNumber(text);
+        if (!v || std::isnan(*v) || !ok(*v)) return "'" + text + "' is not " + range;
+        return {};
+      },
+      range);
+}
+
+CLI::Validator parsedCheck(std::function<void(const std::string&)> parse, const std::string& name) {
+  return CLI::Validator(
+      [parse](std::string& text) -> std::string {
+        try {
+          parse(text);
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+        return {};
+      },
+      name);
+}
 
 SeparationLimit parseSeparationLimit(const std::string& text) {
   const std::string t = lower(text);
@@ -161,14 +160,9 @@ void addStereoOptions(CLI::App& app, StereoOptions& o) {
            o.framesGiven = true;
          },
          "Frames A-B, A-BxS, comma lists (required for patterns)")
-      ->check(CLI::Validator(
-          [](std::string& t) -> std::string {
-            try {
-              if (parseFrames(t).empty()) return "'" + t + "' holds no frame";
-            } catch (const std::invalid_argument& e) {
-              return e.what();
-            }
-            return {};
+      ->check(parsedCheck(
+          [](const std::string& t) {
+            if (parseFrames(t).empty()) throw std::invalid_argument("'" + t + "' holds no frame");
           },
           "FRAMES"));
 
@@ -210,11 +204,11 @@ void addStereoOptions(CLI::App& app, StereoOptions& o) {
          "--max-sep-back", [&o](const std::string& t) { o.maxSepBack = parseSeparationLimit(t); },
          "Separation clamp behind the screen: off|display|<N>px|<N>% (default off; display "
          "with --screen-width-mm)")
-      ->check(separationCheck());
+      ->check(parsedCheck(parseSeparationLimit, "off|display|<N>px|<N>%"));
   app.add_option_function<std::string>(
          "--max-sep-front", [&o](const std::string& t) { o.maxSepFront = parseSeparationLimit(t); },
          "Separation clamp in front of the screen: off|display|<N>px|<N>% (default off)")
-      ->check(separationCheck());
+      ->check(parsedCheck(parseSeparationLimit, "off|display|<N>px|<N>%"));
   app.add_option("--screen-width-mm", o.screenWidthMm, "Display width, mm (implies --max-sep-back display)")
       ->check(numberCheck(finitePositive, "a finite number > 0"));
   app.add_option("--eye-separation-mm", o.eyeSeparationMm, "Viewer's eye separation, mm (default 65)")

@@ -4,6 +4,7 @@
 // enum value or number is a parse error that lists what is valid); what needs the frame
 // (its width, its s3d:* header attributes) is resolved per frame by resolveFrameRig.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -40,6 +41,14 @@ struct SeparationLimit {
 // Parses "off", "display", "<N>px" or "<N>%" (N finite and > 0; case-insensitive units).
 // Throws std::invalid_argument naming the text otherwise.
 SeparationLimit parseSeparationLimit(const std::string& text);
+
+// A CLI11 check that the value is a whole number (strtod syntax, "inf" too, never NaN) for
+// which ok() holds; `range` names the rule in messages and help ("'x' is not <range>").
+CLI::Validator numberCheck(std::function<bool(double)> ok, const std::string& range);
+
+// A CLI11 check that parse(value) does not throw std::invalid_argument; its message is the
+// error. `name` is the value's syntax in the help ("I/N", "FRAMES").
+CLI::Validator parsedCheck(std::function<void(const std::string&)> parse, const std::string& name);
 
 // The limit in output pixels for an output width; kUnlimited for Off. Display needs the screen
 // width (mm) and uses dBackFromDisplay. Throws OptionError for Display without a screen width.

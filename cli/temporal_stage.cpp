@@ -9,15 +9,7 @@ namespace {
 
 // An EMA weight: a number in (0, 1].
 CLI::Validator weightCheck() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || end != text.c_str() + text.size() || !(v > 0 && v <= 1))
-          return "'" + text + "' is not a weight in (0, 1]";
-        return {};
-      },
-      "in (0, 1]");
+  return numberCheck([](double v) { return v > 0 && v <= 1; }, "a weight in (0, 1]");
 }
 
 }  // namespace

@@ -20,14 +20,7 @@ class BatchConvert : public CliTest {
                   frames + " -o " + q(out / "%V.####.exr") + " " + args);
   }
   static std::vector<std::string> eyesOf(const std::vector<int>& frames) {
-    std::vector<std::string> names;
-    for (const char* eye : {"left", "right"})
-      for (int f : frames) {
-        char name[32];
-        std::snprintf(name, sizeof name, "%s.%04d.exr", eye, f);
-        names.push_back(name);
-      }
-    return names;
+    return eyeFileNames(frames, "exr");
   }
 };
 

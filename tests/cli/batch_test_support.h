@@ -5,8 +5,10 @@
 
 #include <sys/types.h>
 
+#include <cstdio>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -28,6 +30,18 @@ std::map<std::string, std::string> folderBytes(const fs::path& dir);
 void expectSameFolders(const fs::path& a, const fs::path& b);
 
 nlohmann::json readJsonFile(const fs::path& p);
+
+// The per-eye output names of `frames`: left.0001.<ext> ..., then right.0001.<ext> ...
+inline std::vector<std::string> eyeFileNames(const std::vector<int>& frames, const std::string& ext) {
+  std::vector<std::string> names;
+  for (const char* eye : {"left", "right"})
+    for (int f : frames) {
+      char name[32];
+      std::snprintf(name, sizeof name, "%s.%04d.", eye, f);
+      names.push_back(name + ext);
+    }
+  return names;
+}
 
 // `s3d args` started in the background with stdout/stderr to /dev/null; returns its pid.
 pid_t startS3d(const std::string& args);

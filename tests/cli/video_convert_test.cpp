@@ -34,14 +34,7 @@ class VideoConvert : public CliTest {
     packed.close();
   }
   static std::vector<std::string> pngs(const std::vector<int>& frames) {
-    std::vector<std::string> names;
-    for (const char* eye : {"left", "right"})
-      for (int f : frames) {
-        char name[32];
-        std::snprintf(name, sizeof name, "%s.%04d.png", eye, f);
-        names.push_back(name);
-      }
-    return names;
+    return eyeFileNames(frames, "png");
   }
   const std::string depthFlags =
       " --depth-kind inverse --near 1 --far 100 --fov 60 --interaxial 0.1 --convergence 8";
