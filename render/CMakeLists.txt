@@ -1,8 +1,6 @@
-# The renderer. For now: the analytic sample scene that the README's main job converts.
-file(GLOB S3D_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT S3D_RENDER_SOURCES)  # bootstrap guard while the folder is being written
-  return()
-endif()
+# The renderer: scene and clip model, cameras, tiled rasterizer, HDR, probes, shadows, post.
+# Each subfolder is one part of it; every .cpp below this folder belongs to s3d_render.
+file(GLOB_RECURSE S3D_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(s3d_render STATIC ${S3D_RENDER_SOURCES})
 target_include_directories(s3d_render PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(s3d_render PUBLIC opencv_core TBB::tbb)
+target_link_libraries(s3d_render PUBLIC opencv_core opencv_imgproc TBB::tbb nlohmann_json::nlohmann_json)
