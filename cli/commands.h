@@ -17,5 +17,6 @@ struct Command {
 Command addConvertCommand(CLI::App& root);  // convert.cpp
 Command addInspectCommand(CLI::App& root);  // inspect.cpp
 Command addSampleCommand(CLI::App& root);   // sample.cpp
+Command addRenderCommand(CLI::App& root);   // render.cpp
 
 }  // namespace s3d::cli

@@ -78,7 +78,7 @@ int runConvert(ConvertOptions& o) {
   validateStereoOptions(o.stereo);
   FramePlan plan = planFrames(o.stereo);
   const bool videoOut = isVideoFile(o.output);
-  const std::vector<EyeView> eyes = eyeViews(o.stereo.source, o.stereo.eyes);
+  const std::vector<EyeView> eyes = eyeViews(o.stereo.source, o.stereo.eyes, o.stereo.flat);
   if (videoOut && (hasFrameField(o.output) || hasViewField(o.output)))
     throw OptionError("the output '" + o.output + "' is a video: it takes no frame or view field");
   if (!videoOut) checkOutputPattern(o.output, plan.sequence);

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
       s3d::cli::addConvertCommand(app),
       s3d::cli::addInspectCommand(app),
       s3d::cli::addSampleCommand(app),
+      s3d::cli::addRenderCommand(app),
   };
   try {
     app.parse(argc, argv);

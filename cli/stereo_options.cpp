@@ -140,11 +140,11 @@ double separationLimitPx(const SeparationLimit& limit, int outWidth, double eyeS
   return kUnlimited;
 }
 
-std::vector<EyeView> eyeViews(SourceView source, EyeChoice eyes) {
+std::vector<EyeView> eyeViews(SourceView source, EyeChoice eyes, bool flat) {
   const double base = source == SourceView::Center ? -0.5 : source == SourceView::Left ? 0.0 : -1.0;
   std::vector<EyeView> views;
-  if (eyes != EyeChoice::Right) views.push_back({"left", base});
-  if (eyes != EyeChoice::Left) views.push_back({"right", base + 1.0});
+  if (eyes != EyeChoice::Right) views.push_back({"left", flat ? 0.0 : base});
+  if (eyes != EyeChoice::Left) views.push_back({"right", flat ? 0.0 : base + 1.0});
   return views;
 }
 
@@ -181,6 +181,9 @@ void addStereoOptions(CLI::App& app, StereoOptions& o) {
   addEnumOption(app, "--eyes", o.eyes,
                 {{"both", EyeChoice::Both}, {"left", EyeChoice::Left}, {"right", EyeChoice::Right}},
                 "Eyes to synthesize (default both)");
+  app.add_flag("--flat", o.flat,
+               "Write the source view as every eye, unshifted (a shot kept 2D in a stereo deliverable; "
+               "also the I/O-only baseline of the throughput benchmark)");
 
   addEnumOption(app, "--depth-kind", o.depthKind,
                 {{"z", DepthKind::Z}, {"distance", DepthKind::Distance}, {"zbuffer", DepthKind::ZBuffer},
@@ -291,7 +294,7 @@ FrameRig resolveFrameRig(const StereoOptions& o, int sourceWidth, double depthCo
                          const std::string& file, int frame) {
   const AttributeReader attr(attributes, file, frame);
   FrameRig fr;
-  fr.eyes = eyeViews(o.source, o.eyes);
+  fr.eyes = eyeViews(o.source, o.eyes, o.flat);
 
   const std::optional<double> overscanFlag =
       o.overscanPx ? std::optional<double>(*o.overscanPx) : std::nullopt;

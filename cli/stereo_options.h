@@ -58,7 +58,7 @@ double separationLimitPx(const SeparationLimit& limit, int outWidth, double eyeS
 // The eye views (names and offsets k in interaxials) for a source camera and an eye choice:
 // center source -> left -0.5, right +0.5; left source -> left 0, right +1;
 // right source -> left -1, right 0.
-std::vector<EyeView> eyeViews(SourceView source, EyeChoice eyes);
+std::vector<EyeView> eyeViews(SourceView source, EyeChoice eyes, bool flat = false);
 
 struct StereoOptions {
   // Inputs: files or patterns (# runs, %d / %0Nd).
@@ -81,6 +81,7 @@ struct StereoOptions {
   double eyeSeparationMm = 65;
   SourceView source = SourceView::Center;
   EyeChoice eyes = EyeChoice::Both;
+  bool flat = false;  // every eye is the source's own view (k = 0): a shot kept 2D in 3D
 
   // Depth encoding (near/far: nullopt = from the file).
   DepthKind depthKind = DepthKind::Z;

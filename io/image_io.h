@@ -72,6 +72,9 @@ struct ImageToWrite {
   Transfer transfer = Transfer::Linear;  // of `pixels`; converted to the file's convention
                                          // (EXR/float TIFF linear, 8/16-bit sRGB)
   cv::Mat depth;                      // optional CV_32F, written as float "Z"
+  // Further CV_32F planes (AOVs such as an object id), each written as a float channel of
+  // that name after Z, in formats that hold them (EXR); dropped elsewhere.
+  std::vector<std::pair<std::string, cv::Mat>> floatPlanes;
   // String attributes for the header, e.g. "s3d:convergence". EXR and PNG (text chunks)
   // keep them; TIFF drops them (OIIO has no place for arbitrary TIFF metadata).
   std::vector<std::pair<std::string, std::string>> attributes;

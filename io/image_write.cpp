@@ -50,33 +50,38 @@ OIIO::TypeDesc typeDescOf(PixelType t) {
   return OIIO::TypeDesc::UNKNOWN;
 }
 
-// values with depth appended as one more channel.
-cv::Mat withDepth(const cv::Mat& values, const cv::Mat& depth, const std::string& path, int frame) {
-  if (depth.type() != CV_32FC1 || depth.size() != values.size())
-    throw ioError(path, frame, "depth must be CV_32F and the size of the pixels");
-  const int n = values.channels();
-  cv::Mat out(values.size(), CV_32FC(n + 1));
-  const cv::Mat src[] = {values, depth};
+// values with the float planes appended as further channels.
+cv::Mat withPlanes(const cv::Mat& values, const std::vector<cv::Mat>& planes, const std::string& path,
+                   int frame) {
+  for (const cv::Mat& p : planes)
+    if (p.type() != CV_32FC1 || p.size() != values.size())
+      throw ioError(path, frame, "depth and float planes must be CV_32F and the size of the pixels");
+  const int n = values.channels() + int(planes.size());
+  cv::Mat out(values.size(), CV_32FC(n));
+  std::vector<cv::Mat> src = {values};
+  src.insert(src.end(), planes.begin(), planes.end());
   std::vector<int> fromTo;
-  for (int c = 0; c <= n; ++c) {
+  for (int c = 0; c < n; ++c) {
     fromTo.push_back(c);
     fromTo.push_back(c);
   }
-  cv::mixChannels(src, 2, &out, 1, fromTo.data(), size_t(n + 1));
+  cv::mixChannels(src.data(), src.size(), &out, 1, fromTo.data(), size_t(n));
   return out;
 }
 
+// The last `floatChannels` channels are float whatever t is; the first of them is Z when zIndex >= 0.
 OIIO::ImageSpec makeSpec(const cv::Mat& data, const std::vector<std::string>& names, PixelType t,
-                         bool lastIsFloatZ) {
+                         int floatChannels, int zIndex) {
   OIIO::ImageSpec spec(data.cols, data.rows, data.channels(), typeDescOf(t));
   spec.channelnames = names;
   spec.alpha_channel = -1;
   for (size_t c = 0; c < names.size(); ++c)
     if (names[c] == "A") spec.alpha_channel = int(c);
-  if (lastIsFloatZ) {
+  if (floatChannels > 0) {
     spec.channelformats.assign(names.size(), typeDescOf(t));
-    spec.channelformats.back() = OIIO::TypeDesc::FLOAT;
-    spec.z_channel = int(names.size()) - 1;
+    for (size_t c = names.size() - size_t(floatChannels); c < names.size(); ++c)
+      spec.channelformats[c] = OIIO::TypeDesc::FLOAT;
+    spec.z_channel = zIndex;
   }
   spec.attribute("oiio:ColorSpace", isIntegerType(t) ? "sRGB" : "Linear");
   // Color is written as given, never divided by alpha (see the alpha note in image_io.h).
@@ -108,14 +113,22 @@ void writeImage(const std::string& path, const ImageToWrite& image, int frame,
   const PixelType t = *type;
   std::vector<std::string> names = channelNamesOf(image, path, frame);
   cv::Mat data = fileValues(image, names, t, path, frame);
-  const bool withZ = !image.depth.empty() && lowerExtension(path) == ".exr";
-  if (withZ) {
-    if (std::find(names.begin(), names.end(), "Z") != names.end())
-      throw ioError(path, frame, "a \"Z\" channel and a depth plane");
-    data = withDepth(data, image.depth, path, frame);
-    names.push_back("Z");
+  std::vector<cv::Mat> planes;
+  int zIndex = -1;
+  if (lowerExtension(path) == ".exr") {
+    std::vector<std::pair<std::string, cv::Mat>> named;
+    if (!image.depth.empty()) named.emplace_back("Z", image.depth);
+    named.insert(named.end(), image.floatPlanes.begin(), image.floatPlanes.end());
+    for (const auto& [name, plane] : named) {
+      if (std::find(names.begin(), names.end(), name) != names.end())
+        throw ioError(path, frame, "two channels named \"" + name + "\"");
+      if (name == "Z") zIndex = int(names.size());
+      names.push_back(name);
+      planes.push_back(plane);
+    }
+    if (!planes.empty()) data = withPlanes(data, planes, path, frame);
   }
-  OIIO::ImageSpec spec = makeSpec(data, names, t, withZ);
+  OIIO::ImageSpec spec = makeSpec(data, names, t, int(planes.size()), zIndex);
   for (const auto& [name, value] : image.attributes) spec.attribute(name, value);
   try {
     writeAtomically(path,

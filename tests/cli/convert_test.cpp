@@ -111,6 +111,20 @@ TEST_F(Convert, FovIsOfTheOutputWidthWithOverscan) {
   for (int x = 0; x < 64; ++x) EXPECT_NEAR(right[x], (x + 3) * 0.01f, 1e-4) << x;
 }
 
+// --flat keeps a shot 2D: both eyes are the source's central columns, exactly.
+TEST_F(Convert, FlatWritesTheSourceViewAsBothEyes) {
+  writeExrFrame(in_, makeFrame(72, 32, 5));
+  const RunResult r = runS3d("convert --color " + q(in_) +
+                             " --fov 40 --overscan 4 --interaxial 0.1 --convergence 2.5 --flat"
+                             " --pixel-type float -o " + q(out("%V.exr")));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  for (const char* eye : {"left.exr", "right.exr"}) {
+    const auto row = redRow(out(eye), 16);
+    ASSERT_EQ(row.size(), 64u) << eye;
+    for (int x = 0; x < 64; ++x) EXPECT_EQ(row[x], (x + 4) * 0.01f) << eye << " " << x;
+  }
+}
+
 TEST_F(Convert, LeftSourceSynthesizesTheRightEyeAtOneInteraxial) {
   writeExrFrame(in_, makeFrame(64, 32, 5));
   const RunResult r = runS3d("convert --color " + q(in_) +

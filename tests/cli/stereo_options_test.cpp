@@ -81,6 +81,15 @@ TEST(EyeViews, LeftAndRightSourcesSitAtZeroAndOne) {
   EXPECT_EQ(only[0].k, 1.0);
 }
 
+TEST(EyeViews, FlatPutsEveryEyeAtTheSourceView) {
+  for (SourceView s : {SourceView::Center, SourceView::Left, SourceView::Right}) {
+    const auto v = eyeViews(s, EyeChoice::Both, true);
+    ASSERT_EQ(v.size(), 2u);
+    EXPECT_EQ(v[0].k, 0.0);
+    EXPECT_EQ(v[1].k, 0.0);
+  }
+}
+
 TEST(StereoOptionsParse, EnumsAreCaseInsensitiveAndTyped) {
   const StereoOptions o = parse("--depth-kind ZBuffer --zbuffer reverse-z --fill mirror "
                                 "--filter cubic --source left --eyes right");

@@ -56,6 +56,34 @@ TEST(WriteImage, RoundTripsHalfExrWithFloatZ) {
     }
 }
 
+TEST(WriteImage, WritesFloatPlanesAfterZAsFloatChannels) {
+  TestDir dir;
+  ImageToWrite image;
+  image.pixels = ramp(4, 2, 4, 0.01f);
+  image.depth = ramp(4, 2, 1, 1.0f, 3.5f);
+  image.floatPlanes = {{"id", cv::Mat(2, 4, CV_32F, cv::Scalar(123457.0f))}};  // not a half
+  writeImage(dir.file("a.exr"), image, 1);
+
+  const OIIO::ImageSpec spec = specOf(dir.file("a.exr"));
+  ASSERT_EQ(spec.channelformats.size(), 6u);
+  EXPECT_EQ(spec.channelformats[3], OIIO::TypeDesc::HALF);
+  EXPECT_EQ(spec.channelformats[5], OIIO::TypeDesc::FLOAT);
+  EXPECT_EQ(spec.z_channel, 4);
+  const Image back = readImage(dir.file("a.exr"), 1);
+  EXPECT_EQ(back.channels, std::vector<std::string>({"R", "G", "B", "A", "Z", "id"}));
+  EXPECT_EQ(at(back.pixels, 3, 1, 5), 123457.0f);
+  EXPECT_EQ(at(back.pixels, 3, 1, 4), at(image.depth, 3, 1, 0));
+}
+
+TEST(WriteImage, RefusesTwoChannelsOfOneName) {
+  TestDir dir;
+  ImageToWrite image;
+  image.pixels = ramp(4, 2, 4, 0.01f);
+  image.depth = ramp(4, 2, 1, 1.0f, 3.5f);
+  image.floatPlanes = {{"Z", ramp(4, 2, 1, 1.0f, 3.5f)}};
+  EXPECT_THROW(writeImage(dir.file("a.exr"), image, 1), IoError);
+}
+
 TEST(WriteImage, RoundTripsFloatExrExactly) {
   TestDir dir;
   ImageToWrite image;

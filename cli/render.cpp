@@ -1,0 +1,114 @@
+// s3d render: renders a clip (clips/*.json) frame by frame. Per frame it writes
+// DIR/center.####.exr (half RGBA + float Z + float object id, the rig in the header so that
+// `s3d convert` needs no rig flags) and DIR/display.####.png (tone-mapped sRGB); with
+// --truth the true eyes DIR/left.####.exr and DIR/right.####.exr (same channels); with
+// --stereo the eyes s3d synthesizes from the center view, DIR/synth/left.####.exr and
+// DIR/synth/right.####.exr. Frames are rendered in order: exposure adapts from frame to
+// frame, starting at the first frame rendered.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/render_output.h"
+#include "cli/stereo_options.h"
+#include "io/sequence.h"
+#include "render/frame/render_frame.h"
+#include "render/scene/clip_parser.h"
+#include "stereo/reproject.h"
+
+namespace s3d::cli {
+namespace {
+
+struct RenderOptions {
+  std::string clip;
+  std::string outputDir;
+  std::string framesText;
+  FrameSettings frame;
+  bool stereo = false;
+  bool quiet = false;
+  std::optional<int> threads;
+};
+
+std::vector<int> framesToRender(const RenderOptions& o, const Scene& scene) {
+  std::vector<int> frames;
+  if (o.framesText.empty()) {
+    for (int f = scene.frames.first; f <= scene.frames.last; ++f) frames.push_back(f);
+    return frames;
+  }
+  frames = parseFrames(o.framesText);
+  for (int f : frames)
+    if (f < scene.frames.first || f > scene.frames.last)
+      throw OptionError("--frames " + o.framesText + ": frame " + std::to_string(f) + " is outside the clip " +
+                        o.clip + " (frames " + std::to_string(scene.frames.first) + "-" +
+                        std::to_string(scene.frames.last) + ")");
+  return frames;
+}
+
+int runRender(const RenderOptions& o) {
+  std::unique_ptr<tbb::global_control> threadLimit;
+  if (o.threads)
+    threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                        static_cast<size_t>(*o.threads));
+  const Scene scene = loadClip(o.clip);
+  const std::vector<int> frames = framesToRender(o, scene);
+  const SceneMeshes meshes = buildMeshes(scene);
+  const std::filesystem::path dir(o.outputDir);
+
+  AdaptationState adaptation;
+  RenderedFrame rf;
+  std::vector<EyeResult> synth;
+  for (int frame : frames) {
+    const auto start = std::chrono::steady_clock::now();
+    renderFrame(rf, scene, meshes, frame, o.frame, adaptation);
+    writeRenderedFrame(dir, rf, scene, o.frame);
+    double stereoMs = 0;
+    if (o.stereo) stereoMs = writeSynthesizedEyes(dir / "synth", rf, scene, synth);
+    if (!o.quiet) {
+      const double totalMs =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      const ViewTimes& t = rf.center.times;
+      std::printf("frame %d: center %.1f ms (raster %.1f, shade %.1f, store %.1f)%s, %.0f ms with writing\n",
+                  frame, t.rasterMs + t.shadeMs + t.storeMs, t.rasterMs, t.shadeMs, t.storeMs,
+                  o.stereo ? (", stereo " + std::to_string(int(stereoMs + 0.5)) + " ms").c_str() : "",
+                  totalMs);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command addRenderCommand(CLI::App& root) {
+  auto o = std::make_shared<RenderOptions>();
+  FrameSettings& f = o->frame;
+  CLI::App* app = root.add_subcommand("render", "Render a clip: center view, optionally the true eyes and the synthesized eyes");
+  app->add_option("clip", o->clip, "Clip file (JSON), e.g. clips/track.json")->required()->check(CLI::ExistingFile);
+  app->add_option("-o,--output", o->outputDir, "Output folder")->required();
+  app->add_option("--frames", o->framesText, "Frames A-B, A-BxS, comma lists (default: the clip's)")
+      ->check(parsedCheck(
+          [](const std::string& t) {
+            if (parseFrames(t).empty()) throw std::invalid_argument("'" + t + "' holds no frame");
+          },
+          "FRAMES"));
+  app->add_option("--width", f.width, "Output width, px (default: the clip's)")->check(CLI::Range(1, 16384));
+  app->add_option("--height", f.height, "Output height, px (default: the clip's)")->check(CLI::Range(1, 16384));
+  app->add_option("--overscan", f.overscanPx, "Render the center view wider by PX on each side")
+      ->check(CLI::Range(0, 4096));
+  app->add_flag("--truth", f.truth, "Also render the true left and right eyes");
+  app->add_flag("--stereo", o->stereo, "Also synthesize both eyes from the center view (DIR/synth/)");
+  std::vector<std::pair<std::string, HdrFormat>> formats;
+  for (HdrFormat h : allHdrFormats()) formats.emplace_back(std::string(hdrFormatName(h)), h);
+  addEnumOption(*app, "--hdr-format", f.format, formats, "Render target format (default 16f)");
+  app->add_flag("--no-preexpose", [&f](std::int64_t) { f.preExpose = false; },
+                "Store radiance unscaled (no pre-exposure by the previous frame's luminance)");
+  app->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  app->add_flag("-q,--quiet", o->quiet, "No line per frame");
+  return {app, [o] { return runRender(*o); }};
+}
+
+}  // namespace s3d::cli

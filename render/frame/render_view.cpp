@@ -1,0 +1,35 @@
+#include "render/frame/render_view.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "render/shade/shade.h"
+
+namespace s3d {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+}  // namespace
+
+void renderView(RenderedView& out, const Scene& scene, std::span<const DrawItem> items, const Camera& cam,
+                const ViewSettings& settings) {
+  if (!(std::isfinite(settings.preExposure) && settings.preExposure > 0))
+    throw std::invalid_argument("render: pre-exposure must be finite and > 0");
+  auto t = Clock::now();
+  rasterize(out.gbuffer, cam, items, settings.raster);
+  out.times.rasterMs = msSince(t);
+  t = Clock::now();
+  shadeFrame(out.buffer, out.gbuffer, cam, scene);
+  out.times.shadeMs = msSince(t);
+  t = Clock::now();
+  if (settings.preExposure != 1) out.buffer *= settings.preExposure;
+  storeThroughFormat(out.buffer, settings.format);
+  out.times.storeMs = msSince(t);
+}
+
+}  // namespace s3d

@@ -1,0 +1,41 @@
+#pragma once
+// One view of a frame, start to end: rasterize the draw list into a G-buffer, shade it,
+// pre-expose and store the radiance through the chosen HDR target format. The center
+// camera and the true eyes all go through this one function, so that the true eyes differ
+// from the center only by their camera.
+
+#include <span>
+
+#include "render/camera/camera.h"
+#include "render/hdr/hdr_format.h"
+#include "render/raster/gbuffer.h"
+#include "render/raster/rasterize.h"
+#include "render/scene/mesh.h"
+#include "render/scene/scene.h"
+
+namespace s3d {
+
+struct ViewSettings {
+  HdrFormat format = HdrFormat::Half16;  // the render target the radiance is stored in
+  double preExposure = 1;                // s: the buffer holds s * radiance (finite, > 0)
+  RasterSettings raster;
+};
+
+struct ViewTimes {
+  double rasterMs = 0, shadeMs = 0, storeMs = 0;
+};
+
+struct RenderedView {
+  GBuffer gbuffer;  // depth (planar z, +inf sky), normals, positions, uv, ids
+  cv::Mat buffer;   // CV_32FC3: what the render target holds, s * radiance after encode/decode
+  ViewTimes times;
+};
+
+// Renders `items` as seen by `cam` into `out`, reusing out's planes when their size is
+// right (a sequence allocates them once). Bit-identical for any thread count.
+// Throws std::invalid_argument as rasterize() does, and for a preExposure that is not
+// finite and > 0.
+void renderView(RenderedView& out, const Scene& scene, std::span<const DrawItem> items, const Camera& cam,
+                const ViewSettings& settings);
+
+}  // namespace s3d
