@@ -109,7 +109,11 @@ double writeSynthesizedEyes(const std::filesystem::path& dir, const RenderedFram
                             std::vector<EyeResult>& eyes) {
   const Camera& cam = f.pose.camera;
   const auto start = std::chrono::steady_clock::now();
-  const cv::Mat color = sceneRadianceRgba(f.center, f.exposure.preExposure);
+  // The color as center.####.exr holds it (half), so that `render --stereo` gives what
+  // `s3d convert` of the written center view gives.
+  cv::Mat color = sceneRadianceRgba(f.center, f.exposure.preExposure), half;
+  color.convertTo(half, CV_16F);
+  half.convertTo(color, CV_32F);
   const EyeView views[2] = {{"left", -0.5}, {"right", 0.5}};
   reproject(eyes, color, f.center.gbuffer.depth, DepthEncoding{}, stereoRigOf(cam, scene.stereo), views,
             cam.width, ReprojectSettings{});

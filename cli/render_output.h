@@ -27,7 +27,7 @@ cv::Mat sceneRadianceRgba(const RenderedView& view, double preExposure);
 void writeRenderedFrame(const std::filesystem::path& dir, const RenderedFrame& f, const Scene& scene,
                         const FrameSettings& settings);
 
-// Synthesizes both eyes from f's center view with stereoRigOf (into `eyes`, reused across
+// Synthesizes both eyes from f's center view as center.####.exr stores it (half color) with stereoRigOf (into `eyes`, reused across
 // frames) and writes DIR/left.####.exr and DIR/right.####.exr. Returns the conversion time
 // (ms, without writing).
 double writeSynthesizedEyes(const std::filesystem::path& dir, const RenderedFrame& f, const Scene& scene,

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job on the bundled input: render the sample frame (center view plus the true eyes),
-# convert the center view into both eyes with diagnostics and statistics, and inspect it.
+# The main job on the bundled clip: render clips/track.json (center view with an overscan
+# margin, plus the true eyes), convert the center sequence into both eyes with diagnostics
+# and statistics, and inspect one frame.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -11,18 +12,20 @@ s3d=build/cli/s3d
 out=out/demo
 rm -rf "$out"  # a fresh run: nothing left over from an earlier build
 
-"$s3d" sample -o "$out/input" --truth
-"$s3d" convert --color "$out/input/center.exr" -o "$out/eyes/%V.exr" \
-  --diagnostics "$out/diagnostics" --stats "$out/stats.json"
-"$s3d" inspect --color "$out/input/center.exr" -o "$out/inspect"
+"$s3d" render clips/track.json -o "$out/render" --truth --overscan 32 --quiet
+"$s3d" convert --color "$out/render/center.####.exr" --frames 0-47 --layout separate \
+  -o "$out/eyes/%V.####.exr" --diagnostics "$out/diagnostics" --stats "$out/stats.json" \
+  --summary "$out/summary.json"
+"$s3d" inspect --color "$out/render/center.0024.exr" -o "$out/inspect"
 
 cat <<MSG
 
 Demo outputs (under $out/):
-  input/center.exr              the sample frame (color + Z, rig in the header)
-  input/left.exr, right.exr     true two-eye renders of the same scene
-  eyes/left.exr, eyes/right.exr synthesized eyes
-  diagnostics/                  hole classes, parallax, clamps, previews
-  stats.json                    per-frame statistics
-  inspect/                      per-frame inspection of the center view
+  render/center.####.exr         the rendered clip, 48 frames (color + Z + id, rig in the header)
+  render/display.####.png        the center view tone-mapped for display
+  render/left.####.exr, right.*  true two-eye renders of the same frames
+  eyes/left.####.exr, right.*    the eyes s3d synthesized from the center view
+  diagnostics/                   hole classes, parallax, clamps, previews per frame
+  stats.json, summary.json       per-frame statistics and the run summary
+  inspect/                       inspection of frame 24
 MSG

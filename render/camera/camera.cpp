@@ -1,6 +1,7 @@
 #include "render/camera/camera.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace s3d {
 
@@ -8,7 +9,12 @@ double focalPx(const Camera& c) {
   return 0.5 * c.width / std::tan(0.5 * c.fovDeg * CV_PI / 180.0);
 }
 
-static cv::Vec3d rightOf(const CameraPose& p) { return cv::normalize(p.forward.cross(p.up)); }
+static cv::Vec3d rightOf(const CameraPose& p) {
+  const cv::Vec3d r = p.forward.cross(p.up);
+  const double n = cv::norm(r);
+  if (!(n > 1e-12)) throw std::invalid_argument("camera pose: forward and up must not be parallel");
+  return r / n;
+}
 
 cv::Vec3d eyePosition(const Camera& c) {
   return c.pose.position + (c.eyeK * c.interaxial) * rightOf(c.pose);

@@ -10,8 +10,9 @@
 // e0 = E(v1, v2, p), e1 = E(v2, v0, p), e2 = E(v0, v1, p) (edge i is opposite vertex i).
 // A sample is covered if every e_i > 0, or e_i = 0 on a top-left edge (top: dy = 0, dx > 0;
 // left: dy < 0): two triangles sharing an edge cover each sample on it exactly once.
-// Everything is exact integer arithmetic (|coordinates| < 2^22, so products fit 64 bits and
-// even 53 bits), so coverage and edge values of a pixel do not depend on how it was reached.
+// Everything is exact integer arithmetic: fixed-point coordinates stay within 2^23 (images up
+// to 16384 px plus the guard band), so edge values stay below 2^47, exact in 64-bit integers
+// and in doubles, and a pixel's coverage and edge values do not depend on how it was reached.
 // Barycentrics are lambda_i = e_i / A; q = sum lambda_i / w_i = 1 / planar depth.
 
 #include <opencv2/core.hpp>
@@ -24,7 +25,7 @@ namespace s3d::raster {
 inline constexpr int kSubPixelBits = 8;
 inline constexpr int kSubPixel = 1 << kSubPixelBits;
 // Screen coordinates must lie within [-kGuardBandPx, size + kGuardBandPx]; the rasterizer
-// clips to this band in clip space, which keeps every fixed-point value below 2^22.
+// clips to this band in clip space, which keeps every fixed-point value below 2^23.
 inline constexpr double kGuardBandPx = 8192;
 inline constexpr int kMaxImageSide = 16384;
 

@@ -84,8 +84,11 @@ TEST(RasterWatertight, FanAroundPixelCenterCoversDiscOnce) {
       for (int i = 0; i < count.cols; ++i) {
         const int side = sideOfConvex(rim, {i + 0.5, j + 0.5});
         const int got = count.at<int>(j, i);
-        if (side > 0) EXPECT_EQ(got, 1) << i << "," << j;
-        if (side < 0) EXPECT_EQ(got, 0) << i << "," << j;
+        if (side > 0) {
+          EXPECT_EQ(got, 1) << i << "," << j;
+        } else if (side < 0) {
+          EXPECT_EQ(got, 0) << i << "," << j;
+        }
         EXPECT_LE(got, 1) << i << "," << j;
         inside += side > 0;
       }
@@ -113,8 +116,11 @@ TEST(RasterWatertight, RandomFanCoversInteriorOnce) {
         const cv::Vec2d p{i + 0.5, j + 0.5};
         const double r = cv::norm(p - c);
         // The polygon contains the disc of radius 30 cos(pi * 1.4 / n) about c.
-        if (r < 30 * std::cos(CV_PI * 1.4 / n) - 0.01) ASSERT_EQ(count.at<int>(j, i), 1) << trial << ": " << i << "," << j;
-        if (r > 30.01) ASSERT_EQ(count.at<int>(j, i), 0) << trial << ": " << i << "," << j;
+        if (r < 30 * std::cos(CV_PI * 1.4 / n) - 0.01) {
+          ASSERT_EQ(count.at<int>(j, i), 1) << trial << ": " << i << "," << j;
+        } else if (r > 30.01) {
+          ASSERT_EQ(count.at<int>(j, i), 0) << trial << ": " << i << "," << j;
+        }
         ASSERT_LE(count.at<int>(j, i), 1) << trial << ": " << i << "," << j;
       }
   }
