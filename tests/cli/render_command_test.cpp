@@ -77,6 +77,23 @@ TEST_F(Render, ConvertTakesTheRigFromTheHeaderAndMatchesRenderStereo) {
   }
 }
 
+std::string bytesOf(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST_F(Render, OutputDoesNotDependOnTheThreadCount) {
+  for (const char* threads : {"1", "2"}) {
+    const RunResult r = runS3d("render " + q(clip_) + " -o " + q(dir_ / threads) +
+                               " --width 96 --height 54 --overscan 4 --truth --stereo --quiet --threads " + threads);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+  }
+  const std::vector<std::string> files = filesBelow(dir_ / "1");
+  ASSERT_EQ(files.size(), 12u);
+  EXPECT_EQ(filesBelow(dir_ / "2"), files);
+  for (const std::string& f : files) EXPECT_EQ(bytesOf(dir_ / "1" / f), bytesOf(dir_ / "2" / f)) << f;
+}
+
 TEST_F(Render, MalformedClipNamesTheFileAndTheKey) {
   std::string clip = kDiffuseClip;
   clip.replace(clip.find("\"radius\": 1"), 11, "\"radius\": -1");
