@@ -92,8 +92,10 @@ void linkItems(ItemBuffer& it) {
   const float* newX = it.newX.data();
   const float* oldX = it.oldX.data();
   const float* shift = it.shift.data();
+  it.same.resize(size_t(bins) + 4);
   float* link = it.link.data();
   float* slope = it.slope.data();
+  float* same = it.same.data();
   int j = 0;
 #if defined(__SSE2__)
   // Links and slopes in one pass (GCC if-converts the scalar form only as two loops).
@@ -109,6 +111,9 @@ void linkItems(ItemBuffer& it) {
         _mm_and_ps(_mm_cmple_ps(_mm_and_ps(dO, absMask), adjacent),
                    _mm_cmplt_ps(_mm_and_ps(dS, absMask), continuous)));
     _mm_storeu_ps(link + j, _mm_and_ps(linked, one));
+    const __m128 chained = _mm_and_ps(_mm_and_ps(linked, _mm_cmpeq_ps(dO, one)),
+                                      _mm_cmpeq_ps(dS, _mm_setzero_ps()));
+    _mm_storeu_ps(same + j, _mm_and_ps(chained, one));
     _mm_storeu_ps(slope + j, _mm_or_ps(_mm_and_ps(linked, _mm_div_ps(dO, dN)), _mm_andnot_ps(linked, one)));
   }
 #endif
@@ -118,8 +123,10 @@ void linkItems(ItemBuffer& it) {
                         (std::fabs(shift[j + 1] - shift[j]) < kContinuousShiftPx);
     link[j] = linked ? 1.f : 0.f;
     slope[j] = linked ? (oldX[j + 1] - oldX[j]) / (newX[j + 1] - newX[j]) : 1.f;
+    same[j] = linked & (oldX[j + 1] - oldX[j] == 1.f) & (shift[j + 1] == shift[j]) ? 1.f : 0.f;
   }
   std::fill_n(link + bins - 1, 5, 0.f);  // the last bin, then the padding
+  std::fill_n(same + bins - 1, 5, 0.f);
   slope[bins - 1] = 1.f;
 }
 

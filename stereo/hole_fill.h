@@ -19,7 +19,9 @@ inline constexpr float kContinuousShiftPx = 1.0f;
 // True when items a and b (bin indices) come from neighbouring source pixels of one surface.
 bool itemsConnected(const ItemBuffer& items, int a, int b);
 
-// Links every pair of occupied neighbouring bins whose items are connected.
+// Links every pair of occupied neighbouring bins whose items are connected, and marks the
+// pairs that are consecutive source pixels with the same shift (ItemBuffer::same). Fills
+// and crack removal later touch only bins that no such pair contains, so `same` stays valid.
 void linkItems(ItemBuffer& items);
 
 // Empties each lone farther item between two connected nearer items that it is connected

@@ -41,6 +41,7 @@ void clearItems(ItemBuffer& items, int outWidth) {
   items.shift.resize(bins);
   items.link.resize(bins + 4);  // linkItems writes every link and the padding
   items.slope.resize(bins);
+  items.same.resize(bins + 4);
   items.key.assign(bins, std::numeric_limits<float>::infinity());
   items.cls.assign(bins, uint8_t(PixelClass::Source));
 }

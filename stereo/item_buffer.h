@@ -31,6 +31,10 @@ struct ItemBuffer {
   // Per link: d oldX / d newX between the bin's item and the next (the raster's
   // interpolation slope), 1 where unlinked (an edge item extrapolates with slope 1).
   std::vector<float> slope;
+  // 1 where bins j and j + 1 hold two consecutive source pixels with the same shift
+  // (scattered items, linked), else 0; 4 zeros of padding. Along a chain of such bins the
+  // old x is the new x minus one constant, so the raster samples it with one weight.
+  std::vector<float> same;
   std::vector<int32_t> srcBin;  // scatter scratch, per source pixel
   std::vector<float> srcNewX, srcShift;
   std::vector<uint8_t> runStart;
@@ -42,8 +46,8 @@ inline PixelClass binClass(const ItemBuffer& items, int j) {
                                                                          : PixelClass::Empty;
 }
 
-// Resizes to W + 2 bins and empties every bin (key = +inf, class Source). Links and slopes
-// are left stale: linkItems writes all of them.
+// Resizes to W + 2 bins and empties every bin (key = +inf, class Source). Links, slopes and
+// `same` are left stale: linkItems writes all of them.
 void clearItems(ItemBuffer& items, int outWidth);
 
 // Scatters one source row: source pixel i (center i + 0.5) lands at

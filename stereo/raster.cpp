@@ -52,23 +52,24 @@ void rasterShift(float* dst, const ItemBuffer& it) {
 // own item extrapolated. The only other case: an unlinked right bracket whose next item
 // sits at exactly c + 1/2 (its footprint reaches c; the left neighbour's never can, it lies
 // below c - 1/2) and is nearer. Unconditional loads and selects only: it vectorizes.
-void rasterPositions(RasterRow& out, const ItemBuffer& it, bool diagnostics) {
-  const int w = it.width;
-  out.srcX.resize(size_t(w));
-  float* srcX = out.srcX.data();
+namespace {
+
+// srcX of pixels [x0, x1) (see above); returns how many of them are Empty.
+int positionsRange(float* srcX, const ItemBuffer& it, int x0, int x1) {
   const float* n = it.newX.data() + 1;
   const float* o = it.oldX.data() + 1;
   const float* key = it.key.data() + 1;
   const float* link = it.link.data() + 1;
   const float* slope = it.slope.data() + 1;
-  int x = 0, empties = 0;
+  int x = x0, empties = 0;
 #if defined(__SSE2__)
   // The same selects in SSE2 (GCC's own vectorization of the scalar loop below costs half
   // as much again: it evaluates both slopes and reloads neighbours).
   const __m128 inf = _mm_set1_ps(kEmptyKey), half = _mm_set1_ps(0.5f), four = _mm_set1_ps(4.f);
-  __m128 c = _mm_setr_ps(0.5f, 1.5f, 2.5f, 3.5f);  // exact up to 2^23
+  // Pixel centers, exact up to 2^23.
+  __m128 c = _mm_add_ps(_mm_set1_ps(float(x0)), _mm_setr_ps(0.5f, 1.5f, 2.5f, 3.5f));
   __m128i occupiedCount = _mm_setzero_si128();
-  for (; x + 4 <= w; x += 4, c = _mm_add_ps(c, four)) {
+  for (; x + 4 <= x1; x += 4, c = _mm_add_ps(c, four)) {
     const __m128 n0 = _mm_loadu_ps(n + x), nP = _mm_loadu_ps(n + x + 1);
     const __m128 k0 = _mm_loadu_ps(key + x), kP = _mm_loadu_ps(key + x + 1);
     const __m128 left = _mm_cmpgt_ps(n0, c);
@@ -86,9 +87,9 @@ void rasterPositions(RasterRow& out, const ItemBuffer& it, bool diagnostics) {
   }
   alignas(16) int32_t lanes[4];
   _mm_store_si128(reinterpret_cast<__m128i*>(lanes), occupiedCount);
-  empties = x - (lanes[0] + lanes[1] + lanes[2] + lanes[3]);
+  empties = (x - x0) - (lanes[0] + lanes[1] + lanes[2] + lanes[3]);
 #endif
-  for (; x < w; ++x) {
+  for (; x < x1; ++x) {
     const float c = float(x) + 0.5f;
     // Unconditional loads: GCC does not if-convert a loop with conditional loads.
     const float n0 = n[x], nP = n[x + 1], o0 = o[x], oP = o[x + 1], k0 = key[x], kP = key[x + 1];
@@ -101,7 +102,12 @@ void rasterPositions(RasterRow& out, const ItemBuffer& it, bool diagnostics) {
     srcX[x] = k0 < kEmptyKey ? v : 0.5f;
     empties += !(k0 < kEmptyKey);
   }
-  out.hasEmpty = empties != 0;
+  return empties;
+}
+
+// cls (and with diagnostics shift) of the whole row.
+void classesAndShift(RasterRow& out, const ItemBuffer& it, bool diagnostics) {
+  const int w = it.width;
   if (diagnostics || out.hasEmpty) {
     out.cls.resize(size_t(w));
     for (int x = 0; x < w; ++x) out.cls[size_t(x)] = uint8_t(binClass(it, x + 1));
@@ -110,6 +116,15 @@ void rasterPositions(RasterRow& out, const ItemBuffer& it, bool diagnostics) {
     out.shift.resize(size_t(w));
     rasterShift(out.shift.data(), it);
   }
+}
+
+}  // namespace
+
+void rasterPositions(RasterRow& out, const ItemBuffer& it, bool diagnostics) {
+  const int w = it.width;
+  out.srcX.resize(size_t(w));
+  out.hasEmpty = positionsRange(out.srcX.data(), it, 0, w) != 0;
+  classesAndShift(out, it, diagnostics);
 }
 
 void rasterIdentity(RasterRow& out, int outWidth, int marginPx, bool diagnostics) {
@@ -123,12 +138,10 @@ void rasterIdentity(RasterRow& out, int outWidth, int marginPx, bool diagnostics
   }
 }
 
-void computeTaps(RasterRow& row, int srcWidth, int channels) {
-  const size_t w = row.srcX.size();
-  row.tap0.resize(w);
-  row.tap1.resize(w);
-  row.weight.resize(w);
-  row.nearest.resize(w);
+namespace {
+
+// Taps of pixels [x0, x1); the arrays have their size already.
+void tapsRange(RasterRow& row, int srcWidth, int channels, size_t x0, size_t w) {
   const float* __restrict srcX = row.srcX.data();
   int32_t* __restrict tap0 = row.tap0.data();
   int32_t* __restrict tap1 = row.tap1.data();
@@ -141,7 +154,7 @@ void computeTaps(RasterRow& row, int srcWidth, int channels) {
   // is a truncation (p >= 0): SSE2 has no vector floor. The clamp is written as maxps and
   // minps compute it (NaN becomes 0); GCC does not emit those for IEEE selects, hence the
   // intrinsics, with the scalar loop for the tail and for other targets.
-  size_t x = 0;
+  size_t x = x0;
 #if defined(__SSE2__)
   // Offsets as float products: exact below 2^24 elements per row.
   if (double(srcWidth) * channels < double(1 << 24)) {
@@ -178,6 +191,17 @@ void computeTaps(RasterRow& row, int srcWidth, int channels) {
   }
 }
 
+}  // namespace
+
+void computeTaps(RasterRow& row, int srcWidth, int channels) {
+  const size_t w = row.srcX.size();
+  row.tap0.resize(w);
+  row.tap1.resize(w);
+  row.weight.resize(w);
+  row.nearest.resize(w);
+  tapsRange(row, srcWidth, channels, 0, w);
+}
+
 namespace {
 
 // Four floats as one value: GCC/Clang vector extension, SSE on x86-64, NEON on ARM.
@@ -191,7 +215,8 @@ inline Float4 load4(const float* p) {
 inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
 
 // Output rows are written once and read much later: streaming stores skip the read for
-// ownership of every output cache line. Needs 16-byte alignment (else plain stores).
+// ownership of every output cache line. Needs 16-byte alignment (else plain stores), and an
+// sfence before the task hands its rows on (endStreaming).
 inline void stream4(float* p, Float4 v) {
 #if defined(__SSE2__)
   _mm_stream_ps(p, __m128(v));
@@ -199,18 +224,32 @@ inline void stream4(float* p, Float4 v) {
   store4(p, v);
 #endif
 }
+inline void streamFloat(float* p, float v) {
+#if defined(__SSE2__)
+  int bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  _mm_stream_si32(reinterpret_cast<int*>(p), bits);
+#else
+  *p = v;
+#endif
+}
+inline void endStreaming() {
+#if defined(__SSE2__)
+  _mm_sfence();
+#endif
+}
 
-// The hot case (RGBA float, linear filter): color and the eye's depth in one loop.
+// The hot case (RGBA float, linear filter): color and the eye's depth of pixels [x0, x1)
+// in one loop; `stream` needs a 16-byte aligned dst.
 void sampleLinear4(float* dst, const float* src, float* depthDst, const float* depthSrc,
-                   const RasterRow& row) {
-  const size_t w = row.srcX.size();
+                   const RasterRow& row, size_t x0, size_t x1, bool stream) {
   const int32_t* tap0 = row.tap0.data();
   const int32_t* tap1 = row.tap1.data();
   const float* weight = row.weight.data();
   const int32_t* nearest = row.nearest.data();
   auto body = [&](auto store, auto storeDepth) {
 #pragma GCC unroll 4  // the loop is a handful of instructions: its own overhead shows
-    for (size_t x = 0; x < w; ++x) {
+    for (size_t x = x0; x < x1; ++x) {
       const float t = weight[x];
       const Float4 a = load4(src + tap0[x]);
       const Float4 b = load4(src + tap1[x]);
@@ -218,29 +257,14 @@ void sampleLinear4(float* dst, const float* src, float* depthDst, const float* d
       storeDepth(depthDst + x, depthSrc[nearest[x]]);  // nearest: no edge mixing
     }
   };
-  auto plainDepth = [](float* p, float v) { *p = v; };
-  if (reinterpret_cast<uintptr_t>(dst) % 16 == 0) {
-#if defined(__SSE2__)
-    body([](float* p, Float4 v) { stream4(p, v); },
-         [](float* p, float v) {
-           int bits;
-           std::memcpy(&bits, &v, sizeof bits);
-           _mm_stream_si32(reinterpret_cast<int*>(p), bits);
-         });
-#else
-    body([](float* p, Float4 v) { store4(p, v); }, plainDepth);
-#endif
-#if defined(__SSE2__)
-    _mm_sfence();  // order the streaming stores before the task hands its rows on
-#endif
-  } else {
-    body([](float* p, Float4 v) { store4(p, v); }, plainDepth);
-  }
+  if (stream)
+    body([](float* p, Float4 v) { stream4(p, v); }, [](float* p, float v) { streamFloat(p, v); });
+  else
+    body([](float* p, Float4 v) { store4(p, v); }, [](float* p, float v) { *p = v; });
 }
 
-void sampleLinear(float* dst, const float* src, int ch, const RasterRow& row) {
-  const size_t w = row.srcX.size();
-  for (size_t x = 0; x < w; ++x) {
+void sampleLinear(float* dst, const float* src, int ch, const RasterRow& row, size_t x0, size_t x1) {
+  for (size_t x = x0; x < x1; ++x) {
     const float* a = src + row.tap0[x];
     const float* b = src + row.tap1[x];
     const float t = row.weight[x];
@@ -248,9 +272,9 @@ void sampleLinear(float* dst, const float* src, int ch, const RasterRow& row) {
   }
 }
 
-void sampleNearestTaps(float* dst, const float* src, int ch, const RasterRow& row) {
-  const size_t w = row.srcX.size();
-  for (size_t x = 0; x < w; ++x)
+void sampleNearestTaps(float* dst, const float* src, int ch, const RasterRow& row, size_t x0,
+                       size_t x1) {
+  for (size_t x = x0; x < x1; ++x)
     std::memcpy(dst + x * ch, src + ch * row.nearest[x], sizeof(float) * size_t(ch));
 }
 
@@ -263,9 +287,9 @@ inline void cubicWeights(float t, float wt[4]) {
   wt[3] = 0.5f * (t3 - t2);
 }
 
-void sampleCubic(float* dst, const float* src, int ch, int srcWidth, const RasterRow& row) {
-  const size_t w = row.srcX.size();
-  for (size_t x = 0; x < w; ++x) {
+void sampleCubic(float* dst, const float* src, int ch, int srcWidth, const RasterRow& row,
+                 size_t x0, size_t x1) {
+  for (size_t x = x0; x < x1; ++x) {
     const float p = row.srcX[x] - 0.5f;  // unclamped: the footprint reaches past the edges
     const int i = floorToInt(p);
     float wt[4];
@@ -277,24 +301,171 @@ void sampleCubic(float* dst, const float* src, int ch, int srcWidth, const Raste
   }
 }
 
-}  // namespace
-
-void sampleRow(float* dst, float* depthDst, const float* src, const float* depthSrc, int channels,
-               int srcWidth, const RasterRow& row, Filter filter) {
-  if (filter == Filter::Linear && channels == 4) {
-    sampleLinear4(dst, src, depthDst, depthSrc, row);
-  } else {
-    switch (filter) {
-      case Filter::Nearest: sampleNearestTaps(dst, src, channels, row); break;
-      case Filter::Cubic: sampleCubic(dst, src, channels, srcWidth, row); break;
-      case Filter::Linear: sampleLinear(dst, src, channels, row); break;
-    }
-    sampleNearest(depthDst, depthSrc, row);
+// Color and depth of pixels [x0, x1) at the taps of `row`.
+void sampleRange(float* dst, float* depthDst, const float* src, const float* depthSrc, int ch,
+                 int srcWidth, const RasterRow& row, Filter filter, size_t x0, size_t x1,
+                 bool stream) {
+  if (filter == Filter::Linear && ch == 4) return sampleLinear4(dst, src, depthDst, depthSrc, row, x0, x1, stream);
+  switch (filter) {
+    case Filter::Nearest: sampleNearestTaps(dst, src, ch, row, x0, x1); break;
+    case Filter::Cubic: sampleCubic(dst, src, ch, srcWidth, row, x0, x1); break;
+    case Filter::Linear: sampleLinear(dst, src, ch, row, x0, x1); break;
   }
+  for (size_t x = x0; x < x1; ++x) depthDst[x] = depthSrc[row.nearest[x]];
+}
+
+void zeroEmpty(float* dst, int channels, const RasterRow& row) {
   if (!row.hasEmpty) return;
   for (size_t x = 0; x < row.cls.size(); ++x)
     if (row.cls[x] == uint8_t(PixelClass::Empty))
       std::fill_n(dst + x * size_t(channels), channels, 0.f);
+}
+
+// A chain span: output pixels [x0, x1) show source position x + base + t (plus the
+// half-pixel center offsets), base an integer and t in [0, 1) the same for all, with every
+// tap inside the source row. Linear taps x + base and the next pixel; nearest is the pixel
+// the position falls in; cubic x + base - 1 .. x + base + 2. These are the taps and weights
+// of computeTaps (and of sampleCubic) for the same position, without their clamps.
+void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* __restrict src,
+                const float* __restrict depthSrc, int ch, int x0, int x1, int base, float t,
+                Filter filter, bool stream) {
+  const int nearestBase = base + (t >= 0.5f);
+  const size_t n = size_t(x1 - x0);
+  if (filter == Filter::Linear && ch == 4) {
+    const float* a = src + 4 * ptrdiff_t(x0 + base);
+    float* d = dst + 4 * ptrdiff_t(x0);
+    const Float4 tv = {t, t, t, t};
+    auto body = [&](auto store) {
+      Float4 prev = load4(a);
+#pragma GCC unroll 4
+      for (size_t q = 0; q < n; ++q) {
+        const Float4 next = load4(a + 4 * (q + 1));
+        store(d + 4 * q, prev + tv * (next - prev));
+        prev = next;
+      }
+    };
+    if (stream)
+      body([](float* p, Float4 v) { stream4(p, v); });
+    else
+      body([](float* p, Float4 v) { store4(p, v); });
+  } else {
+    const size_t m = n * size_t(ch);
+    float* d = dst + ptrdiff_t(x0) * ch;
+    switch (filter) {
+      case Filter::Nearest:
+        std::memcpy(d, src + ptrdiff_t(x0 + nearestBase) * ch, m * sizeof(float));
+        break;
+      case Filter::Linear: {
+        const float* a = src + ptrdiff_t(x0 + base) * ch;
+        const float* b = a + ch;
+        for (size_t q = 0; q < m; ++q) d[q] = a[q] + t * (b[q] - a[q]);
+        break;
+      }
+      case Filter::Cubic: {
+        float wt[4];
+        cubicWeights(t, wt);
+        const float* s0 = src + ptrdiff_t(x0 + base - 1) * ch;
+        const float* s1 = s0 + ch;
+        const float* s2 = s1 + ch;
+        const float* s3 = s2 + ch;
+        for (size_t q = 0; q < m; ++q)
+          d[q] = wt[0] * s0[q] + wt[1] * s1[q] + wt[2] * s2[q] + wt[3] * s3[q];
+        break;
+      }
+    }
+  }
+  std::memcpy(depthDst + x0, depthSrc + x0 + nearestBase, n * sizeof(float));
+}
+
+// The first index >= j below `limit` where v is 1 (else limit), and the first index >= j
+// where v is 0 (the array guarantees one). v holds exactly 1.f or 0.f, readable 3 past both.
+inline int firstOne(const float* v, int j, int limit) {
+#if defined(__SSE2__)
+  const __m128 one = _mm_set1_ps(1.f);
+  for (; j < limit; j += 4) {
+    const int m = _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(v + j), one));
+    if (m != 0) return std::min(limit, j + __builtin_ctz(unsigned(m)));
+  }
+  return limit;
+#else
+  while (j < limit && v[j] == 0.f) ++j;
+  return std::min(j, limit);
+#endif
+}
+inline int firstZero(const float* v, int j) {
+#if defined(__SSE2__)
+  const __m128 zero = _mm_setzero_ps();
+  for (;; j += 4) {
+    const int m = _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(v + j), zero));
+    if (m != 0) return j + __builtin_ctz(unsigned(m));
+  }
+#else
+  while (v[j] != 0.f) ++j;
+  return j;
+#endif
+}
+
+// Spans shorter than this go the general way: the switch costs more than it saves.
+constexpr int kMinSpan = 8;
+
+}  // namespace
+
+void sampleRow(float* dst, float* depthDst, const float* src, const float* depthSrc, int channels,
+               int srcWidth, const RasterRow& row, Filter filter) {
+  const bool stream = channels == 4 && reinterpret_cast<uintptr_t>(dst) % 16 == 0;
+  sampleRange(dst, depthDst, src, depthSrc, channels, srcWidth, row, filter, 0, row.srcX.size(), stream);
+  if (stream) endStreaming();
+  zeroEmpty(dst, channels, row);
+}
+
+void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuffer& it,
+                     const float* src, const float* depthSrc, int channels, int srcWidth,
+                     int marginPx, Filter filter, bool diagnostics) {
+  const int w = it.width;
+  row.srcX.resize(size_t(w));
+  row.tap0.resize(size_t(w));
+  row.tap1.resize(size_t(w));
+  row.weight.resize(size_t(w));
+  row.nearest.resize(size_t(w));
+  const bool stream = channels == 4 && reinterpret_cast<uintptr_t>(dst) % 16 == 0;
+  int empties = 0;
+  auto general = [&](int x0, int x1) {
+    if (x0 >= x1) return;
+    empties += positionsRange(row.srcX.data(), it, x0, x1);
+    tapsRange(row, srcWidth, channels, size_t(x0), size_t(x1));
+    sampleRange(dst, depthDst, src, depthSrc, channels, srcWidth, row, filter, size_t(x0),
+                size_t(x1), stream);
+  };
+  // Pixel x (bin x + 1) lies on a chain when both of its bin pairs do: same[x] and
+  // same[x + 1]. Its position is then c + marginPx - shift (the items' own mapping, slope 1).
+  const float* same = it.same.data();
+  const float* shift = it.shift.data() + 1;
+  const int lo = filter == Filter::Cubic ? -1 : 0, hi = filter == Filter::Cubic ? 2 : 1;
+  int pending = 0;  // pixels [pending, x) still need the general way
+  for (int x = 0; x < w;) {
+    const int a = firstOne(same, x, w);
+    if (a >= w) break;
+    const int b = firstZero(same, a + 1);  // same[a .. b-1] = 1: pixels [a, b - 1) chained
+    int x0 = a, x1 = std::min(b - 1, w);
+    x = b;
+    if (x1 - x0 < kMinSpan) continue;
+    const float offset = float(marginPx) - shift[x0];  // source position - output position
+    const int base = floorToInt(offset);
+    const float t = offset - float(base);  // exact: removing the integer part
+    x0 = std::max(x0, -base - lo);
+    x1 = std::min(x1, srcWidth - hi - base);
+    if (x1 - x0 < kMinSpan) continue;
+    general(pending, x0);
+    sampleSpan(dst, depthDst, src, depthSrc, channels, x0, x1, base, t, filter, stream);
+    if (diagnostics)
+      for (int q = x0; q < x1; ++q) row.srcX[size_t(q)] = float(q + base) + t + 0.5f;
+    pending = x1;
+  }
+  general(pending, w);
+  if (stream) endStreaming();
+  row.hasEmpty = empties != 0;
+  classesAndShift(row, it, diagnostics);
+  zeroEmpty(dst, channels, row);
 }
 
 void sampleNearest(float* dst, const float* src, const RasterRow& row) {

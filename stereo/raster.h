@@ -48,6 +48,17 @@ void computeTaps(RasterRow& row, int srcWidth, int channels);
 void sampleRow(float* dst, float* depthDst, const float* src, const float* depthSrc, int channels,
                int srcWidth, const RasterRow& row, Filter filter);
 
+// rasterPositions, computeTaps and sampleRow of one moving eye's row in one pass: the
+// same output, except that along chains of consecutive source pixels with one shift
+// (ItemBuffer::same, set by linkItems) the position is the exact c + marginPx - shift and
+// the taps follow from it directly (a constant weight between consecutive source pixels).
+// dst, depthDst: one output row (items.width pixels); src, depthSrc: the source row of
+// srcWidth pixels, as in sampleRow. `row` is scratch, left as rasterPositions and
+// computeTaps leave it (srcX of chain pixels only with diagnostics).
+void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuffer& items,
+                     const float* src, const float* depthSrc, int channels, int srcWidth,
+                     int marginPx, Filter filter, bool diagnostics);
+
 // Nearest-pixel lookup of a single plane (the eye's depth): no mixing across depth edges.
 void sampleNearest(float* dst, const float* src, const RasterRow& row);
 

@@ -149,21 +149,24 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
       clock.lap(ls, kDecode);
       for (size_t e = 0; e < nEyes; ++e) {
         const float k = float(eyes[e].k);
+        EyeResult& r = out[e];
         if (k == 0.f) {  // the source's own view: nothing moves, nothing to fill
           rasterIdentity(s.raster, outWidth, margin, diag || wantStats);
+          computeTaps(s.raster, srcW, ch);
+          clock.lap(ls, kRaster);
+          sampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), color.ptr<float>(y),
+                    s.depthOut.data(), ch, srcW, s.raster, settings.filter);
         } else {
           clearItems(s.items, outWidth);
           scatterItems(s.items, s.dPx.data(), s.key.data(), srcW, margin, k);
           clock.lap(ls, kScatter);
           resolveHoles(s.items, settings.fill);
           clock.lap(ls, kFill);
-          rasterPositions(s.raster, s.items, diag || wantStats);
+          // Positions, taps and sampling in one pass: its time counts as "sample".
+          rasterSampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), s.raster, s.items,
+                          color.ptr<float>(y), s.depthOut.data(), ch, srcW, margin,
+                          settings.filter, diag || wantStats);
         }
-        computeTaps(s.raster, srcW, ch);
-        clock.lap(ls, kRaster);
-        EyeResult& r = out[e];
-        sampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), color.ptr<float>(y),
-                  s.depthOut.data(), ch, srcW, s.raster, settings.filter);
         clock.lap(ls, kSample);
         if (wantStats)
           for (uint8_t c : s.raster.cls) ++ls.classCounts[e][c];

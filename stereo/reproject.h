@@ -53,7 +53,9 @@ struct EyeStats {
 };
 
 struct StageTime {
-  std::string stage;  // "decode", "scatter", "fill", "raster", "sample"
+  // "decode", "scatter", "fill", "raster", "sample"; a moving eye's raster runs fused with
+  // its sampling and counts as "sample" ("raster" is then the source's own view's only).
+  std::string stage;
   double cpuMs = 0;   // summed over threads
 };
 
