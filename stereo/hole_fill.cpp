@@ -1,5 +1,5 @@
 // Hole pass of one row (../shared/DESIGN.md, step 3). Most bins are occupied and linked,
-// so the pass is a vectorized sweep (links and interpolation slopes) followed by two serial
+// so the pass is a vectorized sweep (links) followed by two serial
 // walks, for cracks and for empty runs, that skip four linked bins per test and stop only
 // where a link is missing: every crack candidate and every empty bin follows one.
 #include "stereo/hole_fill.h"
@@ -43,11 +43,8 @@ void setItem(ItemBuffer& it, int j, float oldX, float key, float shift, PixelCla
   it.cls[j] = uint8_t(c);
 }
 
-// Links bins j and j + 1 (both hold items) and records the slope between their items.
-inline void setLink(ItemBuffer& it, int j) {
-  it.link[j] = 1.f;
-  it.slope[j] = (it.oldX[j + 1] - it.oldX[j]) / (it.newX[j + 1] - it.newX[j]);
-}
+// Links bins j and j + 1 (both hold items).
+inline void setLink(ItemBuffer& it, int j) { it.link[j] = 1.f; }
 
 // Fills bins [first, last] from the item at `from`, which lies beyond one end of the run.
 // Stretch repeats the item's source position; mirror reflects the source texture about it.
@@ -84,28 +81,23 @@ bool itemsConnected(const ItemBuffer& it, int a, int b) {
 
 void linkItems(ItemBuffer& it) {
   const int bins = it.width + 2;
-  it.slope.resize(size_t(bins));
   it.link.resize(size_t(bins) + 4);
-  // Branch-free: empty bins hold stale positions, which the occupancy test masks out (and
-  // the stale slope is replaced by 1, so nothing non-finite survives).
+  it.same.resize(size_t(bins) + 4);
+  // Branch-free: empty bins hold stale positions, which the occupancy test masks out.
   const float* key = it.key.data();
-  const float* newX = it.newX.data();
   const float* oldX = it.oldX.data();
   const float* shift = it.shift.data();
-  it.same.resize(size_t(bins) + 4);
   float* link = it.link.data();
-  float* slope = it.slope.data();
   float* same = it.same.data();
   int j = 0;
 #if defined(__SSE2__)
-  // Links and slopes in one pass (GCC if-converts the scalar form only as two loops).
+  // Links and `same` in one pass (GCC if-converts the scalar form only as two loops).
   const __m128 inf = _mm_set1_ps(kEmptyKey), one = _mm_set1_ps(1.f);
   const __m128 adjacent = _mm_set1_ps(kAdjacentSrcPx), continuous = _mm_set1_ps(kContinuousShiftPx);
   const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
   for (; j + 4 < bins; j += 4) {
     const __m128 dO = _mm_sub_ps(_mm_loadu_ps(oldX + j + 1), _mm_loadu_ps(oldX + j));
     const __m128 dS = _mm_sub_ps(_mm_loadu_ps(shift + j + 1), _mm_loadu_ps(shift + j));
-    const __m128 dN = _mm_sub_ps(_mm_loadu_ps(newX + j + 1), _mm_loadu_ps(newX + j));
     const __m128 linked = _mm_and_ps(
         _mm_and_ps(_mm_cmplt_ps(_mm_loadu_ps(key + j), inf), _mm_cmplt_ps(_mm_loadu_ps(key + j + 1), inf)),
         _mm_and_ps(_mm_cmple_ps(_mm_and_ps(dO, absMask), adjacent),
@@ -114,20 +106,11 @@ void linkItems(ItemBuffer& it) {
     const __m128 chained = _mm_and_ps(_mm_and_ps(linked, _mm_cmpeq_ps(dO, one)),
                                       _mm_cmpeq_ps(dS, _mm_setzero_ps()));
     _mm_storeu_ps(same + j, _mm_and_ps(chained, one));
-    _mm_storeu_ps(slope + j, _mm_or_ps(_mm_and_ps(linked, _mm_div_ps(dO, dN)), _mm_andnot_ps(linked, one)));
   }
 #endif
-  for (; j + 1 < bins; ++j) {
-    const bool linked = (key[j] < kEmptyKey) & (key[j + 1] < kEmptyKey) &
-                        (std::fabs(oldX[j + 1] - oldX[j]) <= kAdjacentSrcPx) &
-                        (std::fabs(shift[j + 1] - shift[j]) < kContinuousShiftPx);
-    link[j] = linked ? 1.f : 0.f;
-    slope[j] = linked ? (oldX[j + 1] - oldX[j]) / (newX[j + 1] - newX[j]) : 1.f;
-    same[j] = linked & (oldX[j + 1] - oldX[j] == 1.f) & (shift[j + 1] == shift[j]) ? 1.f : 0.f;
-  }
+  for (; j + 1 < bins; ++j) linkPair(it, j);
   std::fill_n(link + bins - 1, 5, 0.f);  // the last bin, then the padding
   std::fill_n(same + bins - 1, 5, 0.f);
-  slope[bins - 1] = 1.f;
 }
 
 void removeCracks(ItemBuffer& it) {
@@ -180,6 +163,10 @@ void fillHoles(ItemBuffer& it, HoleFill fill) {
 
 void resolveHoles(ItemBuffer& it, HoleFill fill) {
   linkItems(it);
+  resolveScatteredHoles(it, fill);
+}
+
+void resolveScatteredHoles(ItemBuffer& it, HoleFill fill) {
   removeCracks(it);
   fillHoles(it, fill);
 }

@@ -6,6 +6,9 @@
 // guard bins: extend or mirror the outermost item). Fill items sit at bin centers, so after
 // this pass every bin holds at most one item and the raster's bracket search is one compare.
 
+#include <cmath>
+#include <limits>
+
 #include "stereo/item_buffer.h"
 
 namespace s3d {
@@ -18,6 +21,17 @@ inline constexpr float kContinuousShiftPx = 1.0f;
 
 // True when items a and b (bin indices) come from neighbouring source pixels of one surface.
 bool itemsConnected(const ItemBuffer& items, int a, int b);
+
+// Writes link[j] and same[j] for the items in bins j and j + 1: what linkItems writes.
+inline void linkPair(ItemBuffer& it, int j) {
+  constexpr float kEmpty = std::numeric_limits<float>::infinity();
+  const size_t a = size_t(j), b = a + 1;
+  const float dO = it.oldX[b] - it.oldX[a], dS = it.shift[b] - it.shift[a];
+  const bool linked = (it.key[a] < kEmpty) & (it.key[b] < kEmpty) &
+                      (std::fabs(dO) <= kAdjacentSrcPx) & (std::fabs(dS) < kContinuousShiftPx);
+  it.link[a] = linked ? 1.f : 0.f;
+  it.same[a] = linked & (dO == 1.f) & (dS == 0.f) ? 1.f : 0.f;
+}
 
 // Links every pair of occupied neighbouring bins whose items are connected, and marks the
 // pairs that are consecutive source pixels with the same shift (ItemBuffer::same). Fills
@@ -36,5 +50,8 @@ void fillHoles(ItemBuffer& items, HoleFill fill);
 
 // linkItems, removeCracks, fillHoles: the whole hole pass of one row.
 void resolveHoles(ItemBuffer& items, HoleFill fill);
+
+// removeCracks, fillHoles: the hole pass after scatterItems, which wrote the links.
+void resolveScatteredHoles(ItemBuffer& items, HoleFill fill);
 
 }  // namespace s3d

@@ -1,35 +1,101 @@
 // Scatter of one source row into the item buffer (../shared/DESIGN.md, step 2). The depth
 // test is inherently serial, but most of a row lands in runs of consecutive bins (one
 // source pixel per output pixel, broken only at depth edges, rounding holes and overlaps):
-// pass 1 (vectorized) marks where such runs break, pass 2 walks the runs and copies each
-// one above the highest bin written so far as a block, testing depth only where a run
-// falls back onto bins already written.
+// pass 1 (vectorized) computes every pixel's landing bin, where runs break, and the link
+// between each source pixel and the next; pass 2 walks the runs and copies each one above
+// the highest bin written so far as a block (items and links), testing depth only where a
+// run falls back onto bins already written. Links inside a copied run follow from the
+// source row (consecutive source pixels: only the shift step decides); the pairs at run
+// ends and around depth-tested bins get the full test at the end.
 #include "stereo/item_buffer.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
+#include "stereo/hole_fill.h"
+
 namespace s3d {
 namespace {
 
-// One run of n source pixels [i, i + n) into bins [b, b + n), no depth test: plain
-// vectorizable copies (restrict: the scratch arrays never overlap).
-void copyRun(float* __restrict newX, float* __restrict oldX, float* __restrict binKey,
-             float* __restrict shift, const float* __restrict srcNewX,
-             const float* __restrict srcShift, const float* __restrict key, int i, int b, int n) {
-  for (int q = 0; q < n; ++q) {
-    newX[b + q] = srcNewX[i + q];
-    oldX[b + q] = float(i + q) + 0.5f;
-    binKey[b + q] = key[i + q];
-    shift[b + q] = srcShift[i + q];
+// Runs at least this long are copied with memcpy (one call per array); shorter ones in one
+// loop over all arrays, where the calls would cost more than the copies.
+constexpr int kLongRun = 32;
+
+// One run of n source pixels [i, i + n) into bins [b, b + n), no depth test, with the links
+// of the n - 1 pairs inside it (restrict: the scratch arrays never overlap).
+void copyRun(ItemBuffer& it, int i, int b, int n, const float* __restrict key) {
+  float* __restrict newX = it.newX.data() + b;
+  float* __restrict oldX = it.oldX.data() + b;
+  float* __restrict binKey = it.key.data() + b;
+  float* __restrict shift = it.shift.data() + b;
+  float* __restrict link = it.link.data() + b;
+  float* __restrict same = it.same.data() + b;
+  const float* __restrict srcNewX = it.srcNewX.data() + i;
+  const float* __restrict srcShift = it.srcShift.data() + i;
+  const float* __restrict srcLink = it.srcLink.data() + i + 1;  // pair (i, i + 1)
+  const float* __restrict srcSame = it.srcSame.data() + i + 1;
+  key += i;
+  if (n >= kLongRun) {
+    std::memcpy(newX, srcNewX, sizeof(float) * size_t(n));
+    std::memcpy(binKey, key, sizeof(float) * size_t(n));
+    std::memcpy(shift, srcShift, sizeof(float) * size_t(n));
+    std::memcpy(link, srcLink, sizeof(float) * size_t(n - 1));
+    std::memcpy(same, srcSame, sizeof(float) * size_t(n - 1));
+  } else {
+    for (int q = 0; q < n; ++q) {
+      newX[q] = srcNewX[q];
+      binKey[q] = key[q];
+      shift[q] = srcShift[q];
+    }
+    for (int q = 0; q + 1 < n; ++q) {
+      link[q] = srcLink[q];
+      same[q] = srcSame[q];
+    }
   }
+  for (int q = 0; q < n; ++q) oldX[q] = float(i + q) + 0.5f;
 }
 
 // Bin of pixels that go nowhere: very negative and consecutive along the row, so that
 // such pixels form runs of their own (skipped as a whole) and never continue a real run.
 constexpr int32_t kNowhere = std::numeric_limits<int32_t>::min() / 2;
+
+// Per source pixel i: landing position, shift, bin, whether a run starts at i, and the
+// link and `same` of the pair (i - 1, i) (from the shift step alone: the old x step of
+// consecutive source pixels is exactly 1). One pixel, for the scalar tail.
+inline void landPixel(ItemBuffer& it, const float* dPx, const float* key, int i, float k,
+                      float origin, float lo, float hi) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const float s = k * dPx[i];
+  const float x = float(i) + origin + s;
+  const bool inside = (x >= lo) & (x < hi) & (key[i] < kInf);
+  const int32_t bin = inside ? floorToInt(x) + 1 : kNowhere + i;
+  it.srcNewX[size_t(i)] = x;
+  it.srcShift[size_t(i)] = s;
+  it.srcBin[size_t(i)] = bin;
+  const bool start = i == 0 || bin != it.srcBin[size_t(i) - 1] + 1;
+  if (start) it.runStart[size_t(i) / 64] |= uint64_t(1) << (i % 64);
+  if (i > 0) {
+    const float dS = s - it.srcShift[size_t(i) - 1];
+    it.srcLink[size_t(i)] = std::fabs(dS) < kContinuousShiftPx ? 1.f : 0.f;
+    it.srcSame[size_t(i)] = dS == 0.f ? 1.f : 0.f;
+  }
+}
+
+// The first run start after i (a sentinel bit sits at the row's end).
+inline int nextRunStart(const uint64_t* bits, int i) {
+  int e = i + 1;
+  size_t wi = size_t(e) / 64;
+  uint64_t word = bits[wi] & (~uint64_t(0) << (e % 64));
+  while (word == 0) word = bits[++wi];
+  return int(wi * 64) + std::countr_zero(word);
+}
 
 }  // namespace
 
@@ -39,8 +105,7 @@ void clearItems(ItemBuffer& items, int outWidth) {
   items.newX.resize(bins);
   items.oldX.resize(bins);
   items.shift.resize(bins);
-  items.link.resize(bins + 4);  // linkItems writes every link and the padding
-  items.slope.resize(bins);
+  items.link.resize(bins + 4);  // scatterItems or linkItems writes every link and the padding
   items.same.resize(bins + 4);
   items.key.assign(bins, std::numeric_limits<float>::infinity());
   items.cls.assign(bins, uint8_t(PixelClass::Source));
@@ -48,57 +113,95 @@ void clearItems(ItemBuffer& items, int outWidth) {
 
 void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int srcWidth,
                   int marginPx, float k) {
+  const int bins = items.width + 2;
   const float lo = -1.f, hi = float(items.width) + 1.f;
   const float origin = 0.5f - float(marginPx);
   const size_t n = size_t(srcWidth);
   items.srcBin.resize(n);
   items.srcNewX.resize(n);
   items.srcShift.resize(n);
-  items.runStart.resize(n + 8);  // padded: the run walk reads whole 8-byte words
-  int32_t* __restrict srcBin = items.srcBin.data();
-  float* __restrict srcNewX = items.srcNewX.data();
-  float* __restrict srcShift = items.srcShift.data();
-  uint8_t* __restrict runStart = items.runStart.data();
-  // Pass 1 (vectorized): landing position, shift and bin of every source pixel.
-  // Pixels out of range or never scattered (key = +inf) get bin kNowhere + i.
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  for (int i = 0; i < srcWidth; ++i) {
-    const float s = k * dPx[i];
-    const float x = float(i) + origin + s;
-    const bool inside = (x >= lo) & (x < hi) & (key[i] < kInf);
-    srcNewX[i] = x;
-    srcShift[i] = s;
-    srcBin[i] = inside ? floorToInt(x) + 1 : kNowhere + i;
+  items.srcLink.resize(n + 1);
+  items.srcSame.resize(n + 1);
+  items.runStart.assign(n / 64 + 1, 0);
+  items.runStart[n / 64] |= uint64_t(1) << (n % 64);  // the sentinel start at n
+  // Pass 1: every pixel's landing.
+  int i = 0;
+#if defined(__SSE2__)
+  {
+    const __m128 kv = _mm_set1_ps(k), originV = _mm_set1_ps(origin);
+    const __m128 loV = _mm_set1_ps(lo), hiV = _mm_set1_ps(hi);
+    const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity()), one = _mm_set1_ps(1.f);
+    const __m128 continuous = _mm_set1_ps(kContinuousShiftPx);
+    const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+    const __m128i oneI = _mm_set1_epi32(1), four = _mm_set1_epi32(4);
+    __m128i index = _mm_setr_epi32(0, 1, 2, 3);
+    __m128i nowhere = _mm_add_epi32(_mm_set1_epi32(kNowhere), index);
+    // The previous group's last bin and shift: before pixel 0 neither continues anything.
+    __m128i prevBin = _mm_set1_epi32(kNowhere - 8);
+    __m128 prevShift = _mm_setzero_ps();
+    float* srcNewX = items.srcNewX.data();
+    float* srcShift = items.srcShift.data();
+    int32_t* srcBin = items.srcBin.data();
+    float* srcLink = items.srcLink.data();
+    float* srcSame = items.srcSame.data();
+    uint64_t* runStart = items.runStart.data();
+    for (; i + 4 <= srcWidth; i += 4) {
+      const __m128 s = _mm_mul_ps(kv, _mm_loadu_ps(dPx + i));
+      const __m128 x = _mm_add_ps(_mm_add_ps(_mm_cvtepi32_ps(index), originV), s);
+      const __m128 inside = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(x, loV), _mm_cmplt_ps(x, hiV)),
+                                       _mm_cmplt_ps(_mm_loadu_ps(key + i), inf));
+      // floor(x) + 1: truncate, step down where truncation rounded up (x < 0).
+      const __m128i tr = _mm_cvttps_epi32(x);
+      const __m128i up = _mm_castps_si128(_mm_cmpgt_ps(_mm_cvtepi32_ps(tr), x));  // -1 there
+      const __m128i binIn = _mm_add_epi32(_mm_add_epi32(tr, oneI), up);
+      const __m128i insideI = _mm_castps_si128(inside);
+      const __m128i bin = _mm_or_si128(_mm_and_si128(insideI, binIn), _mm_andnot_si128(insideI, nowhere));
+      _mm_storeu_ps(srcNewX + i, x);
+      _mm_storeu_ps(srcShift + i, s);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(srcBin + i), bin);
+      // Lanes shifted by one pixel: the previous pixel's bin and shift.
+      const __m128i binBefore = _mm_or_si128(_mm_slli_si128(bin, 4), _mm_srli_si128(prevBin, 12));
+      const __m128 shiftBefore = _mm_castsi128_ps(_mm_or_si128(
+          _mm_slli_si128(_mm_castps_si128(s), 4), _mm_srli_si128(_mm_castps_si128(prevShift), 12)));
+      const int continues =
+          _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(bin, _mm_add_epi32(binBefore, oneI))));
+      runStart[size_t(i) / 64] |= uint64_t(~continues & 15) << (i % 64);
+      const __m128 dS = _mm_sub_ps(s, shiftBefore);
+      _mm_storeu_ps(srcLink + i, _mm_and_ps(_mm_cmplt_ps(_mm_and_ps(dS, absMask), continuous), one));
+      _mm_storeu_ps(srcSame + i, _mm_and_ps(_mm_cmpeq_ps(dS, _mm_setzero_ps()), one));
+      prevBin = bin;
+      prevShift = s;
+      index = _mm_add_epi32(index, four);
+      nowhere = _mm_add_epi32(nowhere, four);
+    }
   }
-  // A run starts wherever the bin is not the previous pixel's bin + 1.
-  if (srcWidth > 0) runStart[0] = 1;
-  for (int i = 1; i < srcWidth; ++i) runStart[i] = srcBin[i] != srcBin[i - 1] + 1;
-  std::memset(runStart + n, 1, 8);  // a sentinel start at n ends the last run
+#endif
+  for (; i < srcWidth; ++i) landPixel(items, dPx, key, i, k, origin, lo, hi);
+  if (srcWidth > 0) {
+    items.runStart[0] |= 1;  // pixel 0 starts a run
+    items.srcLink[0] = items.srcSame[0] = 0.f;  // pair (-1, 0): never used
+  }
   // Pass 2 (serial): the depth test, run by run. Bins above every bin written so far are
-  // still empty: a run (or its tail) above `top` is copied without a test.
+  // still empty: a run (or its tail) above `top` is copied without a test. Pairs of two
+  // bins left empty between runs are unlinked; pairs at a run's ends and around a
+  // depth-tested bin get the full test at the end.
+  items.touched.clear();
+  float* link = items.link.data();
+  float* same = items.same.data();
+  auto unlink = [&](int from, int to) {  // pairs [from, to)
+    for (int j = std::max(from, 0); j < to; ++j) link[j] = same[j] = 0.f;
+  };
+  const int32_t* srcBin = items.srcBin.data();
+  const float* srcNewX = items.srcNewX.data();
+  const float* srcShift = items.srcShift.data();
+  const uint64_t* runStart = items.runStart.data();
   float* newX = items.newX.data();
   float* oldX = items.oldX.data();
   float* shift = items.shift.data();
   float* binKey = items.key.data();
   int top = -1;
-  int i = 0;
-  while (i < srcWidth) {
-    // Next run start after i: scan 8 flags at a time (runs are long, most words are zero).
-    int e = i + 1;
-    for (;;) {
-      uint64_t word;
-      std::memcpy(&word, runStart + e, 8);
-      if (word != 0) {
-        if constexpr (std::endian::native == std::endian::little) {
-          e += std::countr_zero(word) / 8;  // the lowest set byte comes first
-        } else {
-          while (runStart[e] == 0) ++e;
-        }
-        break;
-      }
-      e += 8;
-    }
-    if (e > srcWidth) e = srcWidth;
+  for (i = 0; i < srcWidth;) {
+    const int e = nextRunStart(runStart, i);
     const int b = srcBin[i];
     if (b >= 0) {
       int q = i;
@@ -110,15 +213,25 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
           newX[bq] = srcNewX[q];
           oldX[bq] = float(q) + 0.5f;
           shift[bq] = srcShift[q];
+          items.touched.push_back(bq - 1);
+          items.touched.push_back(bq);
         }
       }
       if (q < e) {
-        copyRun(newX, oldX, binKey, shift, srcNewX, srcShift, key, q, b + (q - i), e - q);
+        const int bq = b + (q - i);
+        unlink(top + 1, bq - 1);
+        copyRun(items, q, bq, e - q, key);
+        items.touched.push_back(bq - 1);
         top = b + (e - 1 - i);
+        items.touched.push_back(top);
       }
     }
     i = e;
   }
+  unlink(top + 1, bins + 4);  // the pairs above the last run, and the padding
+  // The full test where a pair's items may not be consecutive pixels of one copied run.
+  for (const int j : items.touched)
+    if (j >= 0 && j + 1 < bins) linkPair(items, j);
 }
 
 }  // namespace s3d

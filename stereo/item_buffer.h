@@ -27,17 +27,19 @@ struct ItemBuffer {
   int width = 0;  // output width W; the buffer has W + 2 bins
   std::vector<float> newX, oldX, key, shift;
   std::vector<uint8_t> cls;
-  std::vector<float> link;  // 1 or 0 (float: the raster's selects vectorize); 4 zeros of padding
-  // Per link: d oldX / d newX between the bin's item and the next (the raster's
-  // interpolation slope), 1 where unlinked (an edge item extrapolates with slope 1).
-  std::vector<float> slope;
+  // 1 where bins j and j + 1 hold connected items (the raster interpolates only across
+  // links), else 0; float: the raster's selects vectorize. 4 zeros of padding.
+  std::vector<float> link;
   // 1 where bins j and j + 1 hold two consecutive source pixels with the same shift
   // (scattered items, linked), else 0; 4 zeros of padding. Along a chain of such bins the
   // old x is the new x minus one constant, so the raster samples it with one weight.
   std::vector<float> same;
-  std::vector<int32_t> srcBin;  // scatter scratch, per source pixel
-  std::vector<float> srcNewX, srcShift;
-  std::vector<uint8_t> runStart;
+  // Scatter scratch, per source pixel: bin, landing position, shift, the link and `same`
+  // of the pair (i, i + 1) (offset by one: entry 0 is pair (-1, 0)), run starts as bits.
+  std::vector<int32_t> srcBin;
+  std::vector<float> srcNewX, srcShift, srcLink, srcSame;
+  std::vector<uint64_t> runStart;
+  std::vector<int32_t> touched;  // pairs whose links the scatter has to test in full
 };
 
 // The class of bin j.
@@ -46,14 +48,17 @@ inline PixelClass binClass(const ItemBuffer& items, int j) {
                                                                          : PixelClass::Empty;
 }
 
-// Resizes to W + 2 bins and empties every bin (key = +inf, class Source). Links, slopes and
-// `same` are left stale: linkItems writes all of them.
+// Resizes to W + 2 bins and empties every bin (key = +inf, class Source). Links and `same`
+// are left stale: scatterItems or linkItems writes all of them.
 void clearItems(ItemBuffer& items, int outWidth);
 
 // Scatters one source row: source pixel i (center i + 0.5) lands at
 // x' = i + 0.5 - marginPx + k * dPx[i] and wins its bin floor(x') if its key is smaller
 // than the bin's (ties keep the leftmost source pixel). Positions outside [-1, W + 1)
-// go nowhere; so do pixels with key = +inf.
+// go nowhere; so do pixels with key = +inf. Also writes every link and `same`, exactly as
+// linkItems (hole_fill.h) would: most pairs of bins hold consecutive source pixels of one
+// run, whose links follow from the source row; only the bins at run ends and those the
+// depth test decided get the full test.
 void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int srcWidth,
                   int marginPx, float k);
 

@@ -60,7 +60,6 @@ int positionsRange(float* srcX, const ItemBuffer& it, int x0, int x1) {
   const float* o = it.oldX.data() + 1;
   const float* key = it.key.data() + 1;
   const float* link = it.link.data() + 1;
-  const float* slope = it.slope.data() + 1;
   int x = x0, empties = 0;
 #if defined(__SSE2__)
   // The same selects in SSE2 (GCC's own vectorization of the scalar loop below costs half
@@ -70,16 +69,23 @@ int positionsRange(float* srcX, const ItemBuffer& it, int x0, int x1) {
   __m128 c = _mm_add_ps(_mm_set1_ps(float(x0)), _mm_setr_ps(0.5f, 1.5f, 2.5f, 3.5f));
   __m128i occupiedCount = _mm_setzero_si128();
   for (; x + 4 <= x1; x += 4, c = _mm_add_ps(c, four)) {
-    const __m128 n0 = _mm_loadu_ps(n + x), nP = _mm_loadu_ps(n + x + 1);
+    const __m128 nM = _mm_loadu_ps(n + x - 1), n0 = _mm_loadu_ps(n + x), nP = _mm_loadu_ps(n + x + 1);
+    const __m128 oM = _mm_loadu_ps(o + x - 1), o0 = _mm_loadu_ps(o + x), oP = _mm_loadu_ps(o + x + 1);
     const __m128 k0 = _mm_loadu_ps(key + x), kP = _mm_loadu_ps(key + x + 1);
+    const __m128 lM = _mm_loadu_ps(link + x - 1), l0 = _mm_loadu_ps(link + x);
     const __m128 left = _mm_cmpgt_ps(n0, c);
-    const __m128 g = _mm_or_ps(_mm_and_ps(left, _mm_loadu_ps(slope + x - 1)),
-                               _mm_andnot_ps(left, _mm_loadu_ps(slope + x)));
-    const __m128 vOwn = _mm_add_ps(_mm_loadu_ps(o + x), _mm_mul_ps(_mm_sub_ps(c, n0), g));
+    // The bracket's slope d oldX / d newX across its link, 1 without one (the division of
+    // an unlinked, possibly stale bracket is masked).
+    const __m128 dO = _mm_or_ps(_mm_and_ps(left, _mm_sub_ps(o0, oM)), _mm_andnot_ps(left, _mm_sub_ps(oP, o0)));
+    const __m128 dN = _mm_or_ps(_mm_and_ps(left, _mm_sub_ps(n0, nM)), _mm_andnot_ps(left, _mm_sub_ps(nP, n0)));
+    const __m128 linked = _mm_cmpneq_ps(_mm_or_ps(_mm_and_ps(left, lM), _mm_andnot_ps(left, l0)),
+                                        _mm_setzero_ps());
+    const __m128 g = _mm_or_ps(_mm_and_ps(linked, _mm_div_ps(dO, dN)), _mm_andnot_ps(linked, _mm_set1_ps(1.f)));
+    const __m128 vOwn = _mm_add_ps(o0, _mm_mul_ps(_mm_sub_ps(c, n0), g));
     const __m128 otherWins = _mm_andnot_ps(
-        left, _mm_and_ps(_mm_cmpeq_ps(_mm_loadu_ps(link + x), _mm_setzero_ps()),
+        left, _mm_and_ps(_mm_cmpeq_ps(l0, _mm_setzero_ps()),
                          _mm_and_ps(_mm_cmple_ps(nP, _mm_add_ps(c, half)), _mm_cmplt_ps(kP, k0))));
-    const __m128 vOther = _mm_sub_ps(_mm_loadu_ps(o + x + 1), half);
+    const __m128 vOther = _mm_sub_ps(oP, half);
     const __m128 v = _mm_or_ps(_mm_and_ps(otherWins, vOther), _mm_andnot_ps(otherWins, vOwn));
     const __m128 occupied = _mm_cmplt_ps(k0, inf);
     _mm_storeu_ps(srcX + x, _mm_or_ps(_mm_and_ps(occupied, v), _mm_andnot_ps(occupied, half)));
@@ -92,10 +98,12 @@ int positionsRange(float* srcX, const ItemBuffer& it, int x0, int x1) {
   for (; x < x1; ++x) {
     const float c = float(x) + 0.5f;
     // Unconditional loads: GCC does not if-convert a loop with conditional loads.
-    const float n0 = n[x], nP = n[x + 1], o0 = o[x], oP = o[x + 1], k0 = key[x], kP = key[x + 1];
-    const float sM = slope[x - 1], s0 = slope[x], l0 = link[x];
+    const float nM = n[x - 1], n0 = n[x], nP = n[x + 1], oM = o[x - 1], o0 = o[x], oP = o[x + 1];
+    const float k0 = key[x], kP = key[x + 1], lM = link[x - 1], l0 = link[x];
     const bool left = n0 > c;
-    const float vOwn = o0 + (c - n0) * (left ? sM : s0);
+    const float dO = left ? o0 - oM : oP - o0, dN = left ? n0 - nM : nP - n0;
+    const float g = (left ? lM : l0) != 0.f ? dO / dN : 1.f;
+    const float vOwn = o0 + (c - n0) * g;
     // nP >= x + 1 for an item: its footprint covers c only at nP == x + 1 exactly.
     const bool otherWins = !left & (l0 == 0.f) & (nP <= float(x + 1)) & (kP < k0);
     const float v = otherWins ? oP - 0.5f : vOwn;

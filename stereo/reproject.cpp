@@ -160,7 +160,7 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
           clearItems(s.items, outWidth);
           scatterItems(s.items, s.dPx.data(), s.key.data(), srcW, margin, k);
           clock.lap(ls, kScatter);
-          resolveHoles(s.items, settings.fill);
+          resolveScatteredHoles(s.items, settings.fill);  // the scatter wrote the links
           clock.lap(ls, kFill);
           // Positions, taps and sampling in one pass: its time counts as "sample".
           rasterSampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), s.raster, s.items,

@@ -1,0 +1,57 @@
+// The scatter writes the same links as linkItems computes from the scattered items.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include "stereo/hole_fill.h"
+#include "stereo/item_buffer.h"
+
+namespace s3d {
+namespace {
+
+// Random rows: flat and sloped runs, depth edges both ways (overlaps the depth test decides),
+// parallax beyond the frame, pixels never scattered, widths that are not multiples of 4.
+TEST(Scatter, WritesTheLinksThatLinkItemsComputes) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> segLen(1, 30), level(-80, 80), slope(-3, 3), roll(0, 9);
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  int links = 0, sames = 0, pairs = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int srcW = 5 + trial % 97, margin = trial % 3 == 0 ? 2 : 0, outW = srcW - 2 * margin;
+    std::vector<float> d(static_cast<size_t>(srcW)), key(static_cast<size_t>(srcW));
+    for (int x = 0; x < srcW;) {
+      const int n = segLen(rng);
+      const float base = 0.25f * float(level(rng)), s = 0.125f * float(slope(rng));
+      const bool never = roll(rng) == 0;
+      for (int q = 0; q < n && x < srcW; ++q, ++x) {
+        d[size_t(x)] = base + s * float(q);
+        key[size_t(x)] = never ? kInf : d[size_t(x)];
+      }
+    }
+    for (const float k : {-0.5f, 0.5f, 1.f}) {
+      ItemBuffer it;
+      clearItems(it, outW);
+      scatterItems(it, d.data(), key.data(), srcW, margin, k);
+      const std::vector<float> link = it.link, same = it.same;
+      linkItems(it);
+      const int bins = outW + 2;
+      for (int j = 0; j + 1 < bins; ++j) {
+        ASSERT_EQ(link[size_t(j)], it.link[size_t(j)]) << "trial " << trial << " k " << k << " pair " << j;
+        ASSERT_EQ(same[size_t(j)], it.same[size_t(j)]) << "trial " << trial << " k " << k << " pair " << j;
+        links += link[size_t(j)] != 0.f;
+        sames += same[size_t(j)] != 0.f;
+        ++pairs;
+      }
+    }
+  }
+  // The rows exercise both values of both flags.
+  EXPECT_GT(links, pairs / 4);
+  EXPECT_LT(links, pairs);
+  EXPECT_GT(sames, pairs / 20);
+  EXPECT_LT(sames, links);
+}
+
+}  // namespace
+}  // namespace s3d
