@@ -9,6 +9,10 @@
 #include <cfloat>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
 namespace s3d {
 namespace {
 
@@ -75,7 +79,34 @@ void decodeMetric(const ParallaxRow& out, const float* depth, int n, int y, int 
   const float sentinel = enc.invalidValue ? float(*enc.invalidValue) : std::nanf("");
   const float gl = Kind == DepthKind::ZBuffer && enc.zbuffer == ZBufferConvention::GL ? 1.f : 0.f;
   constexpr float kInf = std::numeric_limits<float>::infinity();
-  for (int x = 0; x < n; ++x) {
+  int x = 0;
+#if defined(__SSE2__)
+  if constexpr (Kind == DepthKind::Z && !Flags) {
+    // The common kind by hand: GCC's if-conversion of the loop below costs twice as much.
+    // Each min/max takes its operands in the order that makes it the std:: call below,
+    // so that equal values (and signed zeros) come out the same.
+    const __m128 zero = _mm_setzero_ps(), inf = _mm_set1_ps(kInf), fltMax = _mm_set1_ps(FLT_MAX);
+    const __m128 sentinelV = _mm_set1_ps(sentinel), wMaxV = _mm_set1_ps(wMax);
+    const __m128 fbV = _mm_set1_ps(fb), invZcV = _mm_set1_ps(invZc);
+    const __m128 dBackV = _mm_set1_ps(dBack), minusFront = _mm_set1_ps(-dFront);
+    const __m128 sign = _mm_set1_ps(-0.f), one = _mm_set1_ps(1.f);
+    float* __restrict dPx = out.dPx;
+    float* __restrict key = out.key;
+    float* __restrict depthOut = out.depthOut;
+    for (; x + 4 <= n; x += 4) {
+      const __m128 v = _mm_loadu_ps(depth + x);
+      const __m128 wRaw = _mm_div_ps(one, v);  // v > 0: in (0, inf], so wRaw >= 0 holds
+      const __m128 invalid = _mm_or_ps(_mm_cmpeq_ps(v, sentinelV), _mm_cmpngt_ps(v, zero));
+      const __m128 w = _mm_andnot_ps(invalid, _mm_min_ps(fltMax, wRaw));
+      const __m128 wc = _mm_min_ps(wMaxV, w);
+      const __m128 dRaw = _mm_mul_ps(fbV, _mm_sub_ps(invZcV, wc));
+      _mm_storeu_ps(dPx + x, _mm_max_ps(minusFront, _mm_min_ps(dBackV, dRaw)));
+      _mm_storeu_ps(key + x, _mm_xor_ps(w, sign));
+      _mm_storeu_ps(depthOut + x, _mm_or_ps(_mm_and_ps(invalid, inf), _mm_andnot_ps(invalid, v)));
+    }
+  }
+#endif
+  for (; x < n; ++x) {
     const float v = depth[x];
     bool valid;
     const float wRaw = inverseDepth<Kind>(v, x, rayY2, gl, line, invCodeMax, cx, invF, valid);

@@ -342,6 +342,21 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
   if (filter == Filter::Linear && ch == 4) {
     const float* a = src + 4 * ptrdiff_t(x0 + base);
     float* d = dst + 4 * ptrdiff_t(x0);
+#if defined(__SSE2__)
+    // Aligned source pixels (cv::Mat rows of 16-byte pixels are): loads fold into the
+    // arithmetic, three instructions and a store per pixel.
+    if (stream && reinterpret_cast<uintptr_t>(a) % 16 == 0) {
+      const __m128 tv = _mm_set1_ps(t);
+#pragma GCC unroll 4
+      for (size_t q = 0; q < n; ++q) {
+        const __m128 a0 = _mm_load_ps(a + 4 * q);
+        const __m128 diff = _mm_sub_ps(_mm_load_ps(a + 4 * q + 4), a0);
+        _mm_stream_ps(d + 4 * q, _mm_add_ps(_mm_mul_ps(diff, tv), _mm_load_ps(a + 4 * q)));
+      }
+      std::memcpy(depthDst + x0, depthSrc + x0 + nearestBase, n * sizeof(float));
+      return;
+    }
+#endif
     const Float4 tv = {t, t, t, t};
     auto body = [&](auto store) {
       Float4 prev = load4(a);

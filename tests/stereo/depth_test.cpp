@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -141,6 +142,36 @@ TEST(DepthDecode, DenormalAndHugeDepthsStayFiniteAndOrdered) {
   }
   EXPECT_LT(r.key[0], r.key[1]);
   EXPECT_LE(r.key[1], r.key[2]);
+}
+
+// Without flags the common kinds take other loops (vectorized by hand): bit-identical
+// output to the flagged decode, on every stiff value, with and without clamps and sentinel.
+TEST(DepthDecode, WithoutFlagsIsBitIdenticalToWithFlags) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  std::vector<float> values = {0.f, -0.f, 1e-45f, 1e-38f, std::nanf(""), kInf, -kInf, -1.f,
+                               1e-6f, 0.05f, 0.3f, 1.f, 4.999f, 5.f, 5.001f, 77.f, 3e38f, 7.f};
+  for (int i = 0; i < 45; ++i) values.push_back(0.01f * float(i * i) + 0.001f);
+  for (const bool clamps : {false, true}) {
+    for (const bool sentinel : {false, true}) {
+      StereoRig rig = testRig();
+      if (clamps) {
+        rig.zMin = 0.5;
+        rig.dBackPx = 3;
+        rig.dFrontPx = 0;  // -0 and +0 meet at the front limit
+      }
+      DepthEncoding enc;
+      if (sentinel) enc.invalidValue = 7.0;
+      const Decoded flagged = decode(values, enc, rig);
+      const size_t n = values.size();
+      std::vector<float> d(n), key(n), z(n);
+      decodeDepthRow({d.data(), key.data(), z.data(), nullptr}, values.data(), int(n), 0, int(n), 1, enc, rig);
+      for (size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(std::memcmp(&d[i], &flagged.d[i], 4), 0) << "value " << values[i] << " clamps " << clamps;
+        EXPECT_EQ(std::memcmp(&key[i], &flagged.key[i], 4), 0) << "value " << values[i];
+        EXPECT_EQ(std::memcmp(&z[i], &flagged.z[i], 4), 0) << "value " << values[i];
+      }
+    }
+  }
 }
 
 }  // namespace
