@@ -1,10 +1,12 @@
 // Hole pass of one row (../shared/DESIGN.md, step 3). Most bins are occupied and linked,
-// so the pass is a vectorized sweep (links) followed by two serial
-// walks, for cracks and for empty runs, that skip four linked bins per test and stop only
-// where a link is missing: every crack candidate and every empty bin follows one.
+// so the pass is a vectorized sweep (links; in the kernel the scatter writes them) and one
+// vectorized scan for the pairs without a link, followed by two serial walks over those
+// pairs only, for cracks and for empty runs: every crack candidate and every empty bin
+// follows a missing link.
 #include "stereo/hole_fill.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -20,20 +22,6 @@ constexpr float kEmptyKey = std::numeric_limits<float>::infinity();
 inline bool occupied(const ItemBuffer& it, int j) { return it.key[j] < kEmptyKey; }
 
 inline float binCenter(int j) { return float(j - 1) + 0.5f; }  // bin index j holds pixel j-1
-
-// The first j' >= j with link[j'] == 0. Links are exactly 1.f or 0.f and are padded with
-// zeros past the last bin (whose own link is 0), so the loop always stops.
-inline int nextUnlinked(const float* link, int j) {
-  constexpr uint64_t kTwoLinks = 0x3F8000003F800000ull;  // two floats 1.f
-  for (;; j += 4) {
-    uint64_t w0, w1;
-    std::memcpy(&w0, link + j, 8);
-    std::memcpy(&w1, link + j + 2, 8);
-    if ((w0 & w1) != kTwoLinks) break;
-  }
-  while (link[j] != 0.f) ++j;
-  return j;
-}
 
 void setItem(ItemBuffer& it, int j, float oldX, float key, float shift, PixelClass c) {
   it.newX[j] = binCenter(j);
@@ -113,12 +101,41 @@ void linkItems(ItemBuffer& it) {
   std::fill_n(same + bins - 1, 5, 0.f);
 }
 
-void removeCracks(ItemBuffer& it) {
+namespace {
+
+// Every pair j in [0, bins - 1) with link[j] == 0, ascending. Most pairs are linked: the
+// scan tests 16 links at once. Both walks below visit only these pairs, and neither
+// changes a link the other (or its own walk ahead) still reads.
+void listUnlinked(ItemBuffer& it) {
+  const int pairs = it.width + 1;
+  const float* link = it.link.data();
+  std::vector<int32_t>& out = it.unlinked;
+  out.clear();
+  int j = 0;
+#if defined(__SSE2__)
+  // Links are 1.f or 0.f: as int32 they saturate to 0x7fff / 0 when packed to int16, and
+  // to 0x7f / 0 as bytes; one byte compare with zero marks the unlinked ones.
+  for (; j + 16 <= pairs; j += 16) {
+    const __m128i l0 = _mm_castps_si128(_mm_loadu_ps(link + j));
+    const __m128i l1 = _mm_castps_si128(_mm_loadu_ps(link + j + 4));
+    const __m128i l2 = _mm_castps_si128(_mm_loadu_ps(link + j + 8));
+    const __m128i l3 = _mm_castps_si128(_mm_loadu_ps(link + j + 12));
+    const __m128i bytes = _mm_packs_epi16(_mm_packs_epi32(l0, l1), _mm_packs_epi32(l2, l3));
+    unsigned m = unsigned(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_setzero_si128())));
+    for (; m != 0; m &= m - 1) out.push_back(j + std::countr_zero(m));
+  }
+#endif
+  for (; j < pairs; ++j)
+    if (link[j] == 0.f) out.push_back(j);
+}
+
+void removeListedCracks(ItemBuffer& it) {
   const int bins = it.width + 2;
   const float* link = it.link.data();
   // Only an item linked to neither bin neighbour can be a crack: visit bins m whose left
-  // link is missing (the walk), then test the right link and occupancy.
-  for (int j = nextUnlinked(link, 0); j + 2 < bins; j = nextUnlinked(link, j + 1)) {
+  // link is missing, then test the right link and occupancy.
+  for (const int j : it.unlinked) {
+    if (j + 2 >= bins) break;
     const int m = j + 1;
     if (link[m] != 0.f || !occupied(it, m)) continue;
     int a = m - 1, b = m + 1;
@@ -132,18 +149,20 @@ void removeCracks(ItemBuffer& it) {
   }
 }
 
-void fillHoles(ItemBuffer& it, HoleFill fill) {
+void fillListedHoles(ItemBuffer& it, HoleFill fill) {
   const int bins = it.width + 2;
-  const float* link = it.link.data();
+  const int32_t* u = it.unlinked.data();
+  const int32_t* uEnd = u + it.unlinked.size();
   // The first empty bin >= j, or bins. An empty bin has no link on its left.
   auto nextEmpty = [&](int j) {
     if (j < bins && !occupied(it, j)) return j;
-    for (j = nextUnlinked(link, j); j + 1 < bins; j = nextUnlinked(link, j + 1))
-      if (!occupied(it, j + 1)) return j + 1;
+    while (u != uEnd && *u < j) ++u;
+    for (; u != uEnd && *u + 1 < bins; ++u)
+      if (!occupied(it, *u + 1)) return *u + 1;
     return bins;
   };
   // Empty runs [first, next): classify by the occupied bins around them. Filling links
-  // only bins before `next`, so the walk ahead is unaffected.
+  // only pairs before `next`, so the walk ahead is unaffected.
   for (int j = nextEmpty(0); j < bins; j = nextEmpty(j)) {
     const int first = j;
     while (j < bins && !occupied(it, j)) ++j;
@@ -161,14 +180,27 @@ void fillHoles(ItemBuffer& it, HoleFill fill) {
   }
 }
 
+}  // namespace
+
+void removeCracks(ItemBuffer& it) {
+  listUnlinked(it);
+  removeListedCracks(it);
+}
+
+void fillHoles(ItemBuffer& it, HoleFill fill) {
+  listUnlinked(it);
+  fillListedHoles(it, fill);
+}
+
 void resolveHoles(ItemBuffer& it, HoleFill fill) {
   linkItems(it);
   resolveScatteredHoles(it, fill);
 }
 
 void resolveScatteredHoles(ItemBuffer& it, HoleFill fill) {
-  removeCracks(it);
-  fillHoles(it, fill);
+  listUnlinked(it);  // crack removal changes no link: one list serves both walks
+  removeListedCracks(it);
+  fillListedHoles(it, fill);
 }
 
 }  // namespace s3d

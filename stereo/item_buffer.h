@@ -39,7 +39,8 @@ struct ItemBuffer {
   std::vector<int32_t> srcBin;
   std::vector<float> srcNewX, srcShift, srcLink, srcSame;
   std::vector<uint64_t> runStart;
-  std::vector<int32_t> touched;  // pairs whose links the scatter has to test in full
+  std::vector<int32_t> touched;   // pairs whose links the scatter has to test in full
+  std::vector<int32_t> unlinked;  // hole pass scratch: the pairs without a link, ascending
 };
 
 // The class of bin j.
