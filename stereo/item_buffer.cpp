@@ -80,7 +80,7 @@ inline void landPixel(ItemBuffer& it, const float* dPx, const float* key, int i,
   it.srcShift[size_t(i)] = s;
   it.srcBin[size_t(i)] = bin;
   const bool start = i == 0 || bin != it.srcBin[size_t(i) - 1] + 1;
-  if (start) it.runStart[size_t(i) / 64] |= uint64_t(1) << (i % 64);
+  if (start) it.runStart[size_t(i) / 4] |= uint8_t(1 << (i % 4));
   if (i > 0) {
     const float dS = s - it.srcShift[size_t(i) - 1];
     it.srcLink[size_t(i)] = std::fabs(dS) < kContinuousShiftPx ? 1.f : 0.f;
@@ -88,25 +88,46 @@ inline void landPixel(ItemBuffer& it, const float* dPx, const float* key, int i,
   }
 }
 
-// The first run start after i (a sentinel bit sits at the row's end).
-inline int nextRunStart(const uint64_t* bits, int i) {
-  int e = i + 1;
-  size_t wi = size_t(e) / 64;
-  uint64_t word = bits[wi] & (~uint64_t(0) << (e % 64));
-  while (word == 0) word = bits[++wi];
-  return int(wi * 64) + std::countr_zero(word);
+// The first run start after i. Run starts are bits, four pixels to a byte (bits 0-3 of
+// byte g: pixels 4g .. 4g + 3); a sentinel bit sits at the row's end, and 8 zero bytes
+// of padding follow it.
+inline int nextRunStart(const uint8_t* starts, int i) {
+  const int e = i + 1;
+  size_t g = size_t(e) / 4;
+  const unsigned head = starts[g] & (0xfu << (e % 4));
+  if (head != 0) return int(g * 4) + std::countr_zero(head);
+  for (++g;; g += 8) {
+    uint64_t word;
+    std::memcpy(&word, starts + g, 8);
+    if (word != 0) {
+      if constexpr (std::endian::native == std::endian::little) {
+        const int bit = std::countr_zero(word);  // byte bit / 8, pixel bit % 8 in it
+        return int((g + size_t(bit / 8)) * 4) + bit % 8;
+      } else {
+        while (starts[g] == 0) ++g;
+        return int(g * 4) + std::countr_zero(unsigned(starts[g]));
+      }
+    }
+  }
 }
 
 }  // namespace
 
-void clearItems(ItemBuffer& items, int outWidth) {
+void sizeItems(ItemBuffer& items, int outWidth) {
   const size_t bins = size_t(outWidth) + 2;
   items.width = outWidth;
   items.newX.resize(bins);
   items.oldX.resize(bins);
   items.shift.resize(bins);
+  items.key.resize(bins);
+  items.cls.resize(bins);
   items.link.resize(bins + 4);  // scatterItems or linkItems writes every link and the padding
   items.same.resize(bins + 4);
+}
+
+void clearItems(ItemBuffer& items, int outWidth) {
+  sizeItems(items, outWidth);
+  const size_t bins = size_t(outWidth) + 2;
   items.key.assign(bins, std::numeric_limits<float>::infinity());
   items.cls.assign(bins, uint8_t(PixelClass::Source));
 }
@@ -122,8 +143,9 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
   items.srcShift.resize(n);
   items.srcLink.resize(n + 1);
   items.srcSame.resize(n + 1);
-  items.runStart.assign(n / 64 + 1, 0);
-  items.runStart[n / 64] |= uint64_t(1) << (n % 64);  // the sentinel start at n
+  items.runStart.assign(n / 4 + 1 + 8, 0);
+  items.runStart[n / 4] |= uint8_t(1 << (n % 4));  // the sentinel start at n
+  sizeItems(items, items.width);  // every bin gets an item or +inf below
   // Pass 1: every pixel's landing.
   int i = 0;
 #if defined(__SSE2__)
@@ -144,7 +166,7 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
     int32_t* srcBin = items.srcBin.data();
     float* srcLink = items.srcLink.data();
     float* srcSame = items.srcSame.data();
-    uint64_t* runStart = items.runStart.data();
+    uint8_t* runStart = items.runStart.data();
     for (; i + 4 <= srcWidth; i += 4) {
       const __m128 s = _mm_mul_ps(kv, _mm_loadu_ps(dPx + i));
       const __m128 x = _mm_add_ps(_mm_add_ps(_mm_cvtepi32_ps(index), originV), s);
@@ -165,7 +187,7 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
           _mm_slli_si128(_mm_castps_si128(s), 4), _mm_srli_si128(_mm_castps_si128(prevShift), 12)));
       const int continues =
           _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(bin, _mm_add_epi32(binBefore, oneI))));
-      runStart[size_t(i) / 64] |= uint64_t(~continues & 15) << (i % 64);
+      runStart[size_t(i) / 4] = uint8_t(~continues & 15);
       const __m128 dS = _mm_sub_ps(s, shiftBefore);
       _mm_storeu_ps(srcLink + i, _mm_and_ps(_mm_cmplt_ps(_mm_and_ps(dS, absMask), continuous), one));
       _mm_storeu_ps(srcSame + i, _mm_and_ps(_mm_cmpeq_ps(dS, _mm_setzero_ps()), one));
@@ -179,6 +201,7 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
   for (; i < srcWidth; ++i) landPixel(items, dPx, key, i, k, origin, lo, hi);
   if (srcWidth > 0) {
     items.runStart[0] |= 1;  // pixel 0 starts a run
+    items.runStart[n / 4] |= uint8_t(1 << (n % 4));  // the sentinel (a group may have cleared it)
     items.srcLink[0] = items.srcSame[0] = 0.f;  // pair (-1, 0): never used
   }
   // Pass 2 (serial): the depth test, run by run. Bins above every bin written so far are
@@ -191,10 +214,14 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
   auto unlink = [&](int from, int to) {  // pairs [from, to)
     for (int j = std::max(from, 0); j < to; ++j) link[j] = same[j] = 0.f;
   };
+  auto empty = [&](int from, int to) {  // bins [from, to)
+    std::fill(items.key.begin() + from, items.key.begin() + to, std::numeric_limits<float>::infinity());
+  };
+  uint8_t* cls = items.cls.data();
   const int32_t* srcBin = items.srcBin.data();
   const float* srcNewX = items.srcNewX.data();
   const float* srcShift = items.srcShift.data();
-  const uint64_t* runStart = items.runStart.data();
+  const uint8_t* runStart = items.runStart.data();
   float* newX = items.newX.data();
   float* oldX = items.oldX.data();
   float* shift = items.shift.data();
@@ -213,6 +240,7 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
           newX[bq] = srcNewX[q];
           oldX[bq] = float(q) + 0.5f;
           shift[bq] = srcShift[q];
+          cls[bq] = uint8_t(PixelClass::Source);
           items.touched.push_back(bq - 1);
           items.touched.push_back(bq);
         }
@@ -220,7 +248,9 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
       if (q < e) {
         const int bq = b + (q - i);
         unlink(top + 1, bq - 1);
+        empty(top + 1, bq);
         copyRun(items, q, bq, e - q, key);
+        std::memset(cls + bq, uint8_t(PixelClass::Source), size_t(e - q));
         items.touched.push_back(bq - 1);
         top = b + (e - 1 - i);
         items.touched.push_back(top);
@@ -228,7 +258,9 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
     }
     i = e;
   }
-  unlink(top + 1, bins + 4);  // the pairs above the last run, and the padding
+  // The pairs above the last run, the last bin's (it has no neighbour), and the padding.
+  unlink(std::min(top + 1, bins - 1), bins + 4);
+  empty(top + 1, bins);
   // The full test where a pair's items may not be consecutive pixels of one copied run.
   for (const int j : items.touched)
     if (j >= 0 && j + 1 < bins) linkPair(items, j);

@@ -38,7 +38,7 @@ struct ItemBuffer {
   // of the pair (i, i + 1) (offset by one: entry 0 is pair (-1, 0)), run starts as bits.
   std::vector<int32_t> srcBin;
   std::vector<float> srcNewX, srcShift, srcLink, srcSame;
-  std::vector<uint64_t> runStart;
+  std::vector<uint8_t> runStart;
   std::vector<int32_t> touched;   // pairs whose links the scatter has to test in full
   std::vector<int32_t> unlinked;  // hole pass scratch: the pairs without a link, ascending
 };
@@ -49,6 +49,9 @@ inline PixelClass binClass(const ItemBuffer& items, int j) {
                                                                          : PixelClass::Empty;
 }
 
+// Resizes to W + 2 bins (and the links to W + 6), leaving their contents stale.
+void sizeItems(ItemBuffer& items, int outWidth);
+
 // Resizes to W + 2 bins and empties every bin (key = +inf, class Source). Links and `same`
 // are left stale: scatterItems or linkItems writes all of them.
 void clearItems(ItemBuffer& items, int outWidth);
@@ -56,7 +59,8 @@ void clearItems(ItemBuffer& items, int outWidth);
 // Scatters one source row: source pixel i (center i + 0.5) lands at
 // x' = i + 0.5 - marginPx + k * dPx[i] and wins its bin floor(x') if its key is smaller
 // than the bin's (ties keep the leftmost source pixel). Positions outside [-1, W + 1)
-// go nowhere; so do pixels with key = +inf. Also writes every link and `same`, exactly as
+// go nowhere; so do pixels with key = +inf. Every other bin is left empty (no clearItems
+// needed first; positions of empty bins stay stale). Also writes every link and `same`, exactly as
 // linkItems (hole_fill.h) would: most pairs of bins hold consecutive source pixels of one
 // run, whose links follow from the source row; only the bins at run ends and those the
 // depth test decided get the full test.

@@ -157,7 +157,7 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
           sampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), color.ptr<float>(y),
                     s.depthOut.data(), ch, srcW, s.raster, settings.filter);
         } else {
-          clearItems(s.items, outWidth);
+          sizeItems(s.items, outWidth);  // no clearItems: the scatter writes every bin
           scatterItems(s.items, s.dPx.data(), s.key.data(), srcW, margin, k);
           clock.lap(ls, kScatter);
           resolveScatteredHoles(s.items, settings.fill);  // the scatter wrote the links

@@ -1,4 +1,5 @@
-// The scatter writes the same links as linkItems computes from the scattered items.
+// The scatter writes the same links as linkItems computes from the scattered items, and
+// empties every bin no pixel lands in.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -13,11 +14,12 @@ namespace {
 
 // Random rows: flat and sloped runs, depth edges both ways (overlaps the depth test decides),
 // parallax beyond the frame, pixels never scattered, widths that are not multiples of 4.
-TEST(Scatter, WritesTheLinksThatLinkItemsComputes) {
+TEST(Scatter, WritesTheLinksThatLinkItemsComputesAndEmptiesStaleBins) {
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> segLen(1, 30), level(-80, 80), slope(-3, 3), roll(0, 9);
   constexpr float kInf = std::numeric_limits<float>::infinity();
   int links = 0, sames = 0, pairs = 0;
+  ItemBuffer reused;  // never cleared: the scatter must empty what earlier rows left
   for (int trial = 0; trial < 300; ++trial) {
     const int srcW = 5 + trial % 97, margin = trial % 3 == 0 ? 2 : 0, outW = srcW - 2 * margin;
     std::vector<float> d(static_cast<size_t>(srcW)), key(static_cast<size_t>(srcW));
@@ -35,8 +37,22 @@ TEST(Scatter, WritesTheLinksThatLinkItemsComputes) {
       clearItems(it, outW);
       scatterItems(it, d.data(), key.data(), srcW, margin, k);
       const std::vector<float> link = it.link, same = it.same;
-      linkItems(it);
       const int bins = outW + 2;
+      sizeItems(reused, outW);
+      scatterItems(reused, d.data(), key.data(), srcW, margin, k);
+      for (int j = 0; j < bins; ++j) {
+        const size_t b = size_t(j);
+        ASSERT_EQ(reused.key[b], it.key[b]) << "trial " << trial << " bin " << j;
+        ASSERT_EQ(reused.link[b], it.link[b]) << "trial " << trial << " bin " << j;
+        ASSERT_EQ(reused.same[b], it.same[b]) << "trial " << trial << " bin " << j;
+        if (!(it.key[b] < kInf)) continue;
+        ASSERT_EQ(binClass(reused, j), PixelClass::Source) << "trial " << trial << " bin " << j;
+        ASSERT_EQ(reused.newX[b], it.newX[b]);
+        ASSERT_EQ(reused.oldX[b], it.oldX[b]);
+        ASSERT_EQ(reused.shift[b], it.shift[b]);
+      }
+      resolveHoles(reused, HoleFill::Stretch);  // leaves fill classes behind for the next row
+      linkItems(it);
       for (int j = 0; j + 1 < bins; ++j) {
         ASSERT_EQ(link[size_t(j)], it.link[size_t(j)]) << "trial " << trial << " k " << k << " pair " << j;
         ASSERT_EQ(same[size_t(j)], it.same[size_t(j)]) << "trial " << trial << " k " << k << " pair " << j;
