@@ -69,8 +69,8 @@ bool itemsConnected(const ItemBuffer& it, int a, int b) {
 
 void linkItems(ItemBuffer& it) {
   const int bins = it.width + 2;
-  it.link.resize(size_t(bins) + 4);
-  it.same.resize(size_t(bins) + 4);
+  it.link.resize(size_t(bins + kLinkPadding));
+  it.same.resize(size_t(bins + kLinkPadding));
   // Branch-free: empty bins hold stale positions, which the occupancy test masks out.
   const float* key = it.key.data();
   const float* oldX = it.oldX.data();
@@ -97,8 +97,8 @@ void linkItems(ItemBuffer& it) {
   }
 #endif
   for (; j + 1 < bins; ++j) linkPair(it, j);
-  std::fill_n(link + bins - 1, 5, 0.f);  // the last bin, then the padding
-  std::fill_n(same + bins - 1, 5, 0.f);
+  std::fill_n(link + bins - 1, kLinkPadding + 1, 0.f);  // the last bin, then the padding
+  std::fill_n(same + bins - 1, kLinkPadding + 1, 0.f);
 }
 
 namespace {

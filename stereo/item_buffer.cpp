@@ -37,6 +37,7 @@ void copyRun(ItemBuffer& it, int i, int b, int n, const float* __restrict key) {
   float* __restrict shift = it.shift.data() + b;
   float* __restrict link = it.link.data() + b;
   float* __restrict same = it.same.data() + b;
+  const float* __restrict srcOldX = it.srcOldX.data() + i;
   const float* __restrict srcNewX = it.srcNewX.data() + i;
   const float* __restrict srcShift = it.srcShift.data() + i;
   const float* __restrict srcLink = it.srcLink.data() + i + 1;  // pair (i, i + 1)
@@ -44,6 +45,7 @@ void copyRun(ItemBuffer& it, int i, int b, int n, const float* __restrict key) {
   key += i;
   if (n >= kLongRun) {
     std::memcpy(newX, srcNewX, sizeof(float) * size_t(n));
+    std::memcpy(oldX, srcOldX, sizeof(float) * size_t(n));
     std::memcpy(binKey, key, sizeof(float) * size_t(n));
     std::memcpy(shift, srcShift, sizeof(float) * size_t(n));
     std::memcpy(link, srcLink, sizeof(float) * size_t(n - 1));
@@ -51,6 +53,7 @@ void copyRun(ItemBuffer& it, int i, int b, int n, const float* __restrict key) {
   } else {
     for (int q = 0; q < n; ++q) {
       newX[q] = srcNewX[q];
+      oldX[q] = srcOldX[q];
       binKey[q] = key[q];
       shift[q] = srcShift[q];
     }
@@ -59,7 +62,6 @@ void copyRun(ItemBuffer& it, int i, int b, int n, const float* __restrict key) {
       same[q] = srcSame[q];
     }
   }
-  for (int q = 0; q < n; ++q) oldX[q] = float(i + q) + 0.5f;
 }
 
 // Bin of pixels that go nowhere: very negative and consecutive along the row, so that
@@ -121,8 +123,9 @@ void sizeItems(ItemBuffer& items, int outWidth) {
   items.shift.resize(bins);
   items.key.resize(bins);
   items.cls.resize(bins);
-  items.link.resize(bins + 4);  // scatterItems or linkItems writes every link and the padding
-  items.same.resize(bins + 4);
+  // scatterItems or linkItems writes every link and the padding.
+  items.link.resize(bins + kLinkPadding);
+  items.same.resize(bins + kLinkPadding);
 }
 
 void clearItems(ItemBuffer& items, int outWidth) {
@@ -143,6 +146,10 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
   items.srcShift.resize(n);
   items.srcLink.resize(n + 1);
   items.srcSame.resize(n + 1);
+  if (items.srcOldX.size() != n) {  // the same for every row of this width
+    items.srcOldX.resize(n);
+    for (size_t q = 0; q < n; ++q) items.srcOldX[q] = float(q) + 0.5f;
+  }
   items.runStart.assign(n / 4 + 1 + 8, 0);
   items.runStart[n / 4] |= uint8_t(1 << (n % 4));  // the sentinel start at n
   sizeItems(items, items.width);  // every bin gets an item or +inf below
@@ -259,7 +266,7 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
     i = e;
   }
   // The pairs above the last run, the last bin's (it has no neighbour), and the padding.
-  unlink(std::min(top + 1, bins - 1), bins + 4);
+  unlink(std::min(top + 1, bins - 1), bins + kLinkPadding);
   empty(top + 1, bins);
   // The full test where a pair's items may not be consecutive pixels of one copied run.
   for (const int j : items.touched)

@@ -23,21 +23,25 @@ inline int floorToInt(float v) {
   return i - int(float(i) > v);
 }
 
+// Zeros after the last bin's link and `same` (itself 0): scans read 16 flags at a time.
+inline constexpr int kLinkPadding = 16;
+
 struct ItemBuffer {
   int width = 0;  // output width W; the buffer has W + 2 bins
   std::vector<float> newX, oldX, key, shift;
   std::vector<uint8_t> cls;
   // 1 where bins j and j + 1 hold connected items (the raster interpolates only across
-  // links), else 0; float: the raster's selects vectorize. 4 zeros of padding.
+  // links), else 0; float: the raster's selects vectorize. kLinkPadding zeros follow.
   std::vector<float> link;
   // 1 where bins j and j + 1 hold two consecutive source pixels with the same shift
-  // (scattered items, linked), else 0; 4 zeros of padding. Along a chain of such bins the
+  // (scattered items, linked), else 0; kLinkPadding zeros follow. Along a chain of such bins the
   // old x is the new x minus one constant, so the raster samples it with one weight.
   std::vector<float> same;
-  // Scatter scratch, per source pixel: bin, landing position, shift, the link and `same`
-  // of the pair (i, i + 1) (offset by one: entry 0 is pair (-1, 0)), run starts as bits.
+  // Scatter scratch, per source pixel: bin, position (i + 0.5: the same for every row),
+  // landing position, shift, the link and `same` of the pair (i, i + 1) (offset by one:
+  // entry 0 is pair (-1, 0)), run starts as bits.
   std::vector<int32_t> srcBin;
-  std::vector<float> srcNewX, srcShift, srcLink, srcSame;
+  std::vector<float> srcOldX, srcNewX, srcShift, srcLink, srcSame;
   std::vector<uint8_t> runStart;
   std::vector<int32_t> touched;   // pairs whose links the scatter has to test in full
   std::vector<int32_t> unlinked;  // hole pass scratch: the pairs without a link, ascending
@@ -49,7 +53,7 @@ inline PixelClass binClass(const ItemBuffer& items, int j) {
                                                                          : PixelClass::Empty;
 }
 
-// Resizes to W + 2 bins (and the links to W + 6), leaving their contents stale.
+// Resizes to W + 2 bins (and the links to W + 2 + kLinkPadding), leaving contents stale.
 void sizeItems(ItemBuffer& items, int outWidth);
 
 // Resizes to W + 2 bins and empties every bin (key = +inf, class Source). Links and `same`

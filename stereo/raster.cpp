@@ -401,7 +401,8 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
 }
 
 // The first index >= j below `limit` where v is 1 (else limit), and the first index >= j
-// where v is 0 (the array guarantees one). v holds exactly 1.f or 0.f, readable 3 past both.
+// where v is 0 (the array guarantees one). v holds exactly 1.f or 0.f (ItemBuffer::same),
+// readable 15 past both.
 inline int firstOne(const float* v, int j, int limit) {
 #if defined(__SSE2__)
   const __m128 one = _mm_set1_ps(1.f);
@@ -417,7 +418,17 @@ inline int firstOne(const float* v, int j, int limit) {
 }
 inline int firstZero(const float* v, int j) {
 #if defined(__SSE2__)
+  // Chains are long: 16 flags per test (as int32 they saturate to 0x7fff / 0 when packed to
+  // int16, and to 0x7f / 0 as bytes).
   const __m128 zero = _mm_setzero_ps();
+  for (;; j += 16) {
+    const __m128i l0 = _mm_castps_si128(_mm_loadu_ps(v + j));
+    const __m128i l1 = _mm_castps_si128(_mm_loadu_ps(v + j + 4));
+    const __m128i l2 = _mm_castps_si128(_mm_loadu_ps(v + j + 8));
+    const __m128i l3 = _mm_castps_si128(_mm_loadu_ps(v + j + 12));
+    const __m128i bytes = _mm_packs_epi16(_mm_packs_epi32(l0, l1), _mm_packs_epi32(l2, l3));
+    if (_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_setzero_si128())) != 0) break;
+  }
   for (;; j += 4) {
     const int m = _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(v + j), zero));
     if (m != 0) return j + __builtin_ctz(unsigned(m));
