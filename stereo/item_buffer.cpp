@@ -82,7 +82,7 @@ inline void landPixel(ItemBuffer& it, const float* dPx, const float* key, int i,
   it.srcShift[size_t(i)] = s;
   it.srcBin[size_t(i)] = bin;
   const bool start = i == 0 || bin != it.srcBin[size_t(i) - 1] + 1;
-  if (start) it.runStart[size_t(i) / 4] |= uint8_t(1 << (i % 4));
+  if (!start) it.runStart[size_t(i) / 4] |= uint8_t(1 << (i % 4));
   if (i > 0) {
     const float dS = s - it.srcShift[size_t(i) - 1];
     it.srcLink[size_t(i)] = std::fabs(dS) < kContinuousShiftPx ? 1.f : 0.f;
@@ -90,24 +90,25 @@ inline void landPixel(ItemBuffer& it, const float* dPx, const float* key, int i,
   }
 }
 
-// The first run start after i. Run starts are bits, four pixels to a byte (bits 0-3 of
-// byte g: pixels 4g .. 4g + 3); a sentinel bit sits at the row's end, and 8 zero bytes
-// of padding follow it.
-inline int nextRunStart(const uint8_t* starts, int i) {
+// The first run start after i. Run continuations are bits, four pixels to a byte (bits 0-3
+// of byte g: pixels 4g .. 4g + 3, set where the pixel continues the previous one's run);
+// the pixel at the row's end is a start (the sentinel), and 8 bytes of padding follow it.
+inline int nextRunStart(const uint8_t* continues, int i) {
   const int e = i + 1;
   size_t g = size_t(e) / 4;
-  const unsigned head = starts[g] & (0xfu << (e % 4));
+  const unsigned head = ~unsigned(continues[g]) & (0xfu << (e % 4)) & 0xfu;
   if (head != 0) return int(g * 4) + std::countr_zero(head);
   for (++g;; g += 8) {
     uint64_t word;
-    std::memcpy(&word, starts + g, 8);
+    std::memcpy(&word, continues + g, 8);
+    word = ~word & 0x0f0f0f0f0f0f0f0full;
     if (word != 0) {
       if constexpr (std::endian::native == std::endian::little) {
         const int bit = std::countr_zero(word);  // byte bit / 8, pixel bit % 8 in it
         return int((g + size_t(bit / 8)) * 4) + bit % 8;
       } else {
-        while (starts[g] == 0) ++g;
-        return int(g * 4) + std::countr_zero(unsigned(starts[g]));
+        while ((~continues[g] & 0xfu) == 0) ++g;
+        return int(g * 4) + std::countr_zero(~unsigned(continues[g]) & 0xfu);
       }
     }
   }
@@ -150,33 +151,34 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
     items.srcOldX.resize(n);
     for (size_t q = 0; q < n; ++q) items.srcOldX[q] = float(q) + 0.5f;
   }
+  // Run continuations as bits, four pixels to a byte; the walk looks for the clear ones.
   items.runStart.assign(n / 4 + 1 + 8, 0);
-  items.runStart[n / 4] |= uint8_t(1 << (n % 4));  // the sentinel start at n
   sizeItems(items, items.width);  // every bin gets an item or +inf below
-  // Pass 1: every pixel's landing.
+  // Pass 1: every pixel's landing. The first group in scalar (it has no previous pixel).
   int i = 0;
+  for (; i < std::min(srcWidth, 4); ++i) landPixel(items, dPx, key, i, k, origin, lo, hi);
 #if defined(__SSE2__)
-  {
-    const __m128 kv = _mm_set1_ps(k), originV = _mm_set1_ps(origin);
+  if (i == 4) {
+    const __m128 kv = _mm_set1_ps(k), four = _mm_set1_ps(4.f);
     const __m128 loV = _mm_set1_ps(lo), hiV = _mm_set1_ps(hi);
     const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity()), one = _mm_set1_ps(1.f);
     const __m128 continuous = _mm_set1_ps(kContinuousShiftPx);
     const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
-    const __m128i oneI = _mm_set1_epi32(1), four = _mm_set1_epi32(4);
-    __m128i index = _mm_setr_epi32(0, 1, 2, 3);
-    __m128i nowhere = _mm_add_epi32(_mm_set1_epi32(kNowhere), index);
-    // The previous group's last bin and shift: before pixel 0 neither continues anything.
-    __m128i prevBin = _mm_set1_epi32(kNowhere - 8);
-    __m128 prevShift = _mm_setzero_ps();
+    const __m128i oneI = _mm_set1_epi32(1), fourI = _mm_set1_epi32(4);
+    // i + origin, exact (multiples of 1/2 far below 2^23): the scalar float(i) + origin.
+    __m128 base = _mm_add_ps(_mm_setr_ps(4.f, 5.f, 6.f, 7.f), _mm_set1_ps(origin));
+    __m128i nowhere = _mm_add_epi32(_mm_set1_epi32(kNowhere), _mm_setr_epi32(4, 5, 6, 7));
+    __m128i prevBin = _mm_set1_epi32(items.srcBin[3]);  // lane 3: the previous pixel's bin
     float* srcNewX = items.srcNewX.data();
     float* srcShift = items.srcShift.data();
     int32_t* srcBin = items.srcBin.data();
     float* srcLink = items.srcLink.data();
     float* srcSame = items.srcSame.data();
-    uint8_t* runStart = items.runStart.data();
+    uint8_t* continues = items.runStart.data();
     for (; i + 4 <= srcWidth; i += 4) {
       const __m128 s = _mm_mul_ps(kv, _mm_loadu_ps(dPx + i));
-      const __m128 x = _mm_add_ps(_mm_add_ps(_mm_cvtepi32_ps(index), originV), s);
+      const __m128 sBefore = _mm_mul_ps(kv, _mm_loadu_ps(dPx + i - 1));  // the same products
+      const __m128 x = _mm_add_ps(base, s);
       const __m128 inside = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(x, loV), _mm_cmplt_ps(x, hiV)),
                                        _mm_cmplt_ps(_mm_loadu_ps(key + i), inf));
       // floor(x) + 1: truncate, step down where truncation rounded up (x < 0).
@@ -188,29 +190,22 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
       _mm_storeu_ps(srcNewX + i, x);
       _mm_storeu_ps(srcShift + i, s);
       _mm_storeu_si128(reinterpret_cast<__m128i*>(srcBin + i), bin);
-      // Lanes shifted by one pixel: the previous pixel's bin and shift.
+      // The previous pixel's bin: lanes shifted by one.
       const __m128i binBefore = _mm_or_si128(_mm_slli_si128(bin, 4), _mm_srli_si128(prevBin, 12));
-      const __m128 shiftBefore = _mm_castsi128_ps(_mm_or_si128(
-          _mm_slli_si128(_mm_castps_si128(s), 4), _mm_srli_si128(_mm_castps_si128(prevShift), 12)));
-      const int continues =
-          _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(bin, _mm_add_epi32(binBefore, oneI))));
-      runStart[size_t(i) / 4] = uint8_t(~continues & 15);
-      const __m128 dS = _mm_sub_ps(s, shiftBefore);
+      continues[size_t(i) / 4] = uint8_t(
+          _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(bin, _mm_add_epi32(binBefore, oneI)))));
+      const __m128 dS = _mm_sub_ps(s, sBefore);
       _mm_storeu_ps(srcLink + i, _mm_and_ps(_mm_cmplt_ps(_mm_and_ps(dS, absMask), continuous), one));
       _mm_storeu_ps(srcSame + i, _mm_and_ps(_mm_cmpeq_ps(dS, _mm_setzero_ps()), one));
       prevBin = bin;
-      prevShift = s;
-      index = _mm_add_epi32(index, four);
-      nowhere = _mm_add_epi32(nowhere, four);
+      base = _mm_add_ps(base, four);
+      nowhere = _mm_add_epi32(nowhere, fourI);
     }
   }
 #endif
   for (; i < srcWidth; ++i) landPixel(items, dPx, key, i, k, origin, lo, hi);
-  if (srcWidth > 0) {
-    items.runStart[0] |= 1;  // pixel 0 starts a run
-    items.runStart[n / 4] |= uint8_t(1 << (n % 4));  // the sentinel (a group may have cleared it)
-    items.srcLink[0] = items.srcSame[0] = 0.f;  // pair (-1, 0): never used
-  }
+  items.runStart[n / 4] &= uint8_t(~(1u << (n % 4)));  // the sentinel start at n
+  if (srcWidth > 0) items.srcLink[0] = items.srcSame[0] = 0.f;  // pair (-1, 0): never used
   // Pass 2 (serial): the depth test, run by run. Bins above every bin written so far are
   // still empty: a run (or its tail) above `top` is copied without a test. Pairs of two
   // bins left empty between runs are unlinked; pairs at a run's ends and around a

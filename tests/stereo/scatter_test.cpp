@@ -21,7 +21,8 @@ TEST(Scatter, WritesTheLinksThatLinkItemsComputesAndEmptiesStaleBins) {
   int links = 0, sames = 0, pairs = 0;
   ItemBuffer reused;  // never cleared: the scatter must empty what earlier rows left
   for (int trial = 0; trial < 300; ++trial) {
-    const int srcW = 5 + trial % 97, margin = trial % 3 == 0 ? 2 : 0, outW = srcW - 2 * margin;
+    const int srcW = 1 + trial % 101, margin = trial % 3 == 0 && srcW > 4 ? 2 : 0;
+    const int outW = srcW - 2 * margin;
     std::vector<float> d(static_cast<size_t>(srcW)), key(static_cast<size_t>(srcW));
     for (int x = 0; x < srcW;) {
       const int n = segLen(rng);
