@@ -10,6 +10,7 @@
 #include "stereo/item_buffer.h"
 
 #include <algorithm>
+#include <cassert>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -64,30 +65,86 @@ void copyRun(ItemBuffer& it, int i, int b, int n, const float* __restrict key) {
   }
 }
 
-// Bin of pixels that go nowhere: very negative and consecutive along the row, so that
-// such pixels form runs of their own (skipped as a whole) and never continue a real run.
-constexpr int32_t kNowhere = std::numeric_limits<int32_t>::min() / 2;
+// Pixels never scattered (key = +inf) get their bin plus this offset: far below every
+// real bin, so that they form runs of their own, which the walk skips, and never continue
+// a real run. Positions are clamped to [-2, W + 2] first (so that the floor is exact and
+// in range): pixels beyond the frame keep bins outside [0, W + 1], which the walk clips.
+constexpr int32_t kNowhere = -(1 << 29);
 
-// Per source pixel i: landing position, shift, bin, whether a run starts at i, and the
-// link and `same` of the pair (i - 1, i) (from the shift step alone: the old x step of
-// consecutive source pixels is exactly 1). One pixel, for the scalar tail.
+// Per source pixel i: landing position, shift, bin, whether i continues the run of i - 1,
+// and (with Links) the link and `same` of the pair (i - 1, i), from the shift step alone:
+// the old x step of consecutive source pixels is exactly 1. One pixel, for the scalar
+// head and tail of pass 1.
+template <bool Links>
 inline void landPixel(ItemBuffer& it, const float* dPx, const float* key, int i, float k,
-                      float origin, float lo, float hi) {
+                      float origin, float hi) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const float s = k * dPx[i];
   const float x = float(i) + origin + s;
-  const bool inside = (x >= lo) & (x < hi) & (key[i] < kInf);
-  const int32_t bin = inside ? floorToInt(x) + 1 : kNowhere + i;
+  const int32_t bin = floorToInt(std::min(std::max(x, -2.f), hi)) + 1 + (key[i] < kInf ? 0 : kNowhere);
   it.srcNewX[size_t(i)] = x;
   it.srcShift[size_t(i)] = s;
   it.srcBin[size_t(i)] = bin;
-  const bool start = i == 0 || bin != it.srcBin[size_t(i) - 1] + 1;
-  if (!start) it.runStart[size_t(i) / 4] |= uint8_t(1 << (i % 4));
-  if (i > 0) {
+  if (i > 0 && bin == it.srcBin[size_t(i) - 1] + 1) it.runStart[size_t(i) / 4] |= uint8_t(1 << (i % 4));
+  if (Links && i > 0) {
     const float dS = s - it.srcShift[size_t(i) - 1];
     it.srcLink[size_t(i)] = std::fabs(dS) < kContinuousShiftPx ? 1.f : 0.f;
     it.srcSame[size_t(i)] = dS == 0.f ? 1.f : 0.f;
   }
+}
+
+// Pass 1 of the scatter: every pixel's landing (vectorized).
+template <bool Links>
+void landRow(ItemBuffer& items, const float* dPx, const float* key, int srcWidth, float k,
+             float origin, float hi) {
+  int i = 0;
+  for (; i < std::min(srcWidth, 4); ++i) landPixel<Links>(items, dPx, key, i, k, origin, hi);
+#if defined(__SSE2__)
+  if (i == 4) {  // the first group in scalar: it has no previous pixel
+    const __m128 kv = _mm_set1_ps(k), four = _mm_set1_ps(4.f);
+    const __m128 loV = _mm_set1_ps(-2.f), hiV = _mm_set1_ps(hi);
+    const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity()), one = _mm_set1_ps(1.f);
+    const __m128 continuous = _mm_set1_ps(kContinuousShiftPx);
+    const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+    const __m128i oneI = _mm_set1_epi32(1), nowhere = _mm_set1_epi32(kNowhere);
+    // i + origin, exact (multiples of 1/2 far below 2^23): the scalar float(i) + origin.
+    __m128 base = _mm_add_ps(_mm_setr_ps(4.f, 5.f, 6.f, 7.f), _mm_set1_ps(origin));
+    __m128i prevBin = _mm_set1_epi32(items.srcBin[3]);  // lane 3: the previous pixel's bin
+    float* srcNewX = items.srcNewX.data();
+    float* srcShift = items.srcShift.data();
+    int32_t* srcBin = items.srcBin.data();
+    float* srcLink = items.srcLink.data();
+    float* srcSame = items.srcSame.data();
+    uint8_t* continues = items.runStart.data();
+    for (; i + 4 <= srcWidth; i += 4) {
+      const __m128 s = _mm_mul_ps(kv, _mm_loadu_ps(dPx + i));
+      const __m128 x = _mm_add_ps(base, s);
+      // floor(clamped x) + 1: truncate, step down where truncation rounded up (x < 0).
+      const __m128 xc = _mm_min_ps(_mm_max_ps(x, loV), hiV);  // std::min(std::max(x, -2), hi)
+      const __m128i tr = _mm_cvttps_epi32(xc);
+      const __m128i up = _mm_castps_si128(_mm_cmpgt_ps(_mm_cvtepi32_ps(tr), xc));  // -1 there
+      const __m128i never = _mm_castps_si128(_mm_cmpnlt_ps(_mm_loadu_ps(key + i), inf));
+      const __m128i bin = _mm_add_epi32(_mm_add_epi32(_mm_add_epi32(tr, oneI), up),
+                                        _mm_and_si128(never, nowhere));
+      _mm_storeu_ps(srcNewX + i, x);
+      _mm_storeu_ps(srcShift + i, s);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(srcBin + i), bin);
+      // The previous pixel's bin: lanes shifted by one.
+      const __m128i binBefore = _mm_or_si128(_mm_slli_si128(bin, 4), _mm_srli_si128(prevBin, 12));
+      continues[size_t(i) / 4] = uint8_t(
+          _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(bin, _mm_add_epi32(binBefore, oneI)))));
+      if constexpr (Links) {
+        const __m128 sBefore = _mm_mul_ps(kv, _mm_loadu_ps(dPx + i - 1));  // the same products
+        const __m128 dS = _mm_sub_ps(s, sBefore);
+        _mm_storeu_ps(srcLink + i, _mm_and_ps(_mm_cmplt_ps(_mm_and_ps(dS, absMask), continuous), one));
+        _mm_storeu_ps(srcSame + i, _mm_and_ps(_mm_cmpeq_ps(dS, _mm_setzero_ps()), one));
+      }
+      prevBin = bin;
+      base = _mm_add_ps(base, four);
+    }
+  }
+#endif
+  for (; i < srcWidth; ++i) landPixel<Links>(items, dPx, key, i, k, origin, hi);
 }
 
 // The first run start after i. Run continuations are bits, four pixels to a byte (bits 0-3
@@ -137,16 +194,14 @@ void clearItems(ItemBuffer& items, int outWidth) {
 }
 
 void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int srcWidth,
-                  int marginPx, float k) {
+                  int marginPx, float k, bool reuseSourceLinks) {
   const int bins = items.width + 2;
-  const float lo = -1.f, hi = float(items.width) + 1.f;
+  const float hi = float(items.width) + 2.f;
   const float origin = 0.5f - float(marginPx);
   const size_t n = size_t(srcWidth);
   items.srcBin.resize(n);
   items.srcNewX.resize(n);
   items.srcShift.resize(n);
-  items.srcLink.resize(n + 1);
-  items.srcSame.resize(n + 1);
   if (items.srcOldX.size() != n) {  // the same for every row of this width
     items.srcOldX.resize(n);
     for (size_t q = 0; q < n; ++q) items.srcOldX[q] = float(q) + 0.5f;
@@ -154,56 +209,14 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
   // Run continuations as bits, four pixels to a byte; the walk looks for the clear ones.
   items.runStart.assign(n / 4 + 1 + 8, 0);
   sizeItems(items, items.width);  // every bin gets an item or +inf below
-  // Pass 1: every pixel's landing. The first group in scalar (it has no previous pixel).
-  int i = 0;
-  for (; i < std::min(srcWidth, 4); ++i) landPixel(items, dPx, key, i, k, origin, lo, hi);
-#if defined(__SSE2__)
-  if (i == 4) {
-    const __m128 kv = _mm_set1_ps(k), four = _mm_set1_ps(4.f);
-    const __m128 loV = _mm_set1_ps(lo), hiV = _mm_set1_ps(hi);
-    const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity()), one = _mm_set1_ps(1.f);
-    const __m128 continuous = _mm_set1_ps(kContinuousShiftPx);
-    const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
-    const __m128i oneI = _mm_set1_epi32(1), fourI = _mm_set1_epi32(4);
-    // i + origin, exact (multiples of 1/2 far below 2^23): the scalar float(i) + origin.
-    __m128 base = _mm_add_ps(_mm_setr_ps(4.f, 5.f, 6.f, 7.f), _mm_set1_ps(origin));
-    __m128i nowhere = _mm_add_epi32(_mm_set1_epi32(kNowhere), _mm_setr_epi32(4, 5, 6, 7));
-    __m128i prevBin = _mm_set1_epi32(items.srcBin[3]);  // lane 3: the previous pixel's bin
-    float* srcNewX = items.srcNewX.data();
-    float* srcShift = items.srcShift.data();
-    int32_t* srcBin = items.srcBin.data();
-    float* srcLink = items.srcLink.data();
-    float* srcSame = items.srcSame.data();
-    uint8_t* continues = items.runStart.data();
-    for (; i + 4 <= srcWidth; i += 4) {
-      const __m128 s = _mm_mul_ps(kv, _mm_loadu_ps(dPx + i));
-      const __m128 sBefore = _mm_mul_ps(kv, _mm_loadu_ps(dPx + i - 1));  // the same products
-      const __m128 x = _mm_add_ps(base, s);
-      const __m128 inside = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(x, loV), _mm_cmplt_ps(x, hiV)),
-                                       _mm_cmplt_ps(_mm_loadu_ps(key + i), inf));
-      // floor(x) + 1: truncate, step down where truncation rounded up (x < 0).
-      const __m128i tr = _mm_cvttps_epi32(x);
-      const __m128i up = _mm_castps_si128(_mm_cmpgt_ps(_mm_cvtepi32_ps(tr), x));  // -1 there
-      const __m128i binIn = _mm_add_epi32(_mm_add_epi32(tr, oneI), up);
-      const __m128i insideI = _mm_castps_si128(inside);
-      const __m128i bin = _mm_or_si128(_mm_and_si128(insideI, binIn), _mm_andnot_si128(insideI, nowhere));
-      _mm_storeu_ps(srcNewX + i, x);
-      _mm_storeu_ps(srcShift + i, s);
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(srcBin + i), bin);
-      // The previous pixel's bin: lanes shifted by one.
-      const __m128i binBefore = _mm_or_si128(_mm_slli_si128(bin, 4), _mm_srli_si128(prevBin, 12));
-      continues[size_t(i) / 4] = uint8_t(
-          _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(bin, _mm_add_epi32(binBefore, oneI)))));
-      const __m128 dS = _mm_sub_ps(s, sBefore);
-      _mm_storeu_ps(srcLink + i, _mm_and_ps(_mm_cmplt_ps(_mm_and_ps(dS, absMask), continuous), one));
-      _mm_storeu_ps(srcSame + i, _mm_and_ps(_mm_cmpeq_ps(dS, _mm_setzero_ps()), one));
-      prevBin = bin;
-      base = _mm_add_ps(base, four);
-      nowhere = _mm_add_epi32(nowhere, fourI);
-    }
+  assert(!reuseSourceLinks || items.srcLink.size() == n + 1);
+  if (reuseSourceLinks) {
+    landRow<false>(items, dPx, key, srcWidth, k, origin, hi);
+  } else {
+    items.srcLink.resize(n + 1);
+    items.srcSame.resize(n + 1);
+    landRow<true>(items, dPx, key, srcWidth, k, origin, hi);
   }
-#endif
-  for (; i < srcWidth; ++i) landPixel(items, dPx, key, i, k, origin, lo, hi);
   items.runStart[n / 4] &= uint8_t(~(1u << (n % 4)));  // the sentinel start at n
   if (srcWidth > 0) items.srcLink[0] = items.srcSame[0] = 0.f;  // pair (-1, 0): never used
   // Pass 2 (serial): the depth test, run by run. Bins above every bin written so far are
@@ -229,10 +242,15 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
   float* shift = items.shift.data();
   float* binKey = items.key.data();
   int top = -1;
-  for (i = 0; i < srcWidth;) {
-    const int e = nextRunStart(runStart, i);
-    const int b = srcBin[i];
-    if (b >= 0) {
+  for (int r = 0; r < srcWidth;) {
+    const int end = nextRunStart(runStart, r);
+    // The part of the run [r, end) that lands on bins [0, bins): [i, e) from bin b.
+    const int rb = srcBin[r];
+    const int i = rb < 0 ? std::min(end, r - rb) : r;
+    const int e = std::max(i, std::min(end, r + (bins - rb)));
+    const int b = rb + (i - r);
+    r = end;
+    if (i < e) {
       int q = i;
       // The head of the run that falls on bins <= top: depth test per item.
       for (; q < e && b + (q - i) <= top; ++q) {
@@ -258,7 +276,6 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
         items.touched.push_back(top);
       }
     }
-    i = e;
   }
   // The pairs above the last run, the last bin's (it has no neighbour), and the padding.
   unlink(std::min(top + 1, bins - 1), bins + kLinkPadding);

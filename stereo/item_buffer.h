@@ -67,8 +67,10 @@ void clearItems(ItemBuffer& items, int outWidth);
 // needed first; positions of empty bins stay stale). Also writes every link and `same`, exactly as
 // linkItems (hole_fill.h) would: most pairs of bins hold consecutive source pixels of one
 // run, whose links follow from the source row; only the bins at run ends and those the
-// depth test decided get the full test.
+// depth test decided get the full test. reuseSourceLinks: this buffer's previous call
+// scattered the same row with -k (the other eye of a symmetric pair), whose source links
+// are these (|k * step of dPx| is the same): they are kept, not computed again.
 void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int srcWidth,
-                  int marginPx, float k);
+                  int marginPx, float k, bool reuseSourceLinks = false);
 
 }  // namespace s3d

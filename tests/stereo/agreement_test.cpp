@@ -105,5 +105,35 @@ TEST(Agreement, FastKernelMatchesSlowReferenceOnLongFlatRuns) {
   }
 }
 
+// Eyes computed together share scratch (and a mirrored pair shares source links): each eye
+// is bit-identical to the same eye computed alone, whatever its companions.
+TEST(Agreement, EachEyeIsTheSameWithAnyCompanions) {
+  std::mt19937 rng(13);
+  cv::Mat color, disp;
+  flatRunScene(rng, 160, 10, 4, color, disp);
+  // Source pixels 42 and 43 land (margin 5, k = 1) at 37 and 38.9999962: consecutive bins,
+  // but their shift step rounds to exactly 1 px, so they are not linked; at k = 0.5 they
+  // are. An eye must never take another eye's links unless they provably agree.
+  // Flat neighbours keep the pair inside one run that no other pixel overlaps.
+  for (int x = 20; x < 42; ++x) disp.at<float>(0, x) = -0.25f;
+  disp.at<float>(0, 42) = -0.500001907f;
+  disp.at<float>(0, 43) = 0.499998063f;
+  for (int x = 44; x < 61; ++x) disp.at<float>(0, x) = 0.75f;
+  const std::vector<std::vector<double>> sets = {{-0.5, 0.5}, {0.5, 1.0}, {1.0, -0.5, 0.5, -1.0}, {0.25, -0.25, 0.0}};
+  ReprojectSettings s;
+  s.diagnostics = true;
+  for (const auto& ks : sets) {
+    std::vector<EyeView> eyes;
+    for (double k : ks) eyes.push_back({"eye", k});
+    const auto together = reproject(color, disp, test::disparityEncoding(), {}, eyes, 150, s);
+    for (size_t e = 0; e < ks.size(); ++e) {
+      const EyeResult alone = test::reprojectOne(color, disp, test::disparityEncoding(), {}, ks[e], 150, s);
+      ASSERT_EQ(cv::norm(together[e].color, alone.color, cv::NORM_INF), 0.0) << "k " << ks[e];
+      ASSERT_EQ(cv::countNonZero(together[e].pixelClass != alone.pixelClass), 0) << "k " << ks[e];
+      ASSERT_EQ(cv::norm(together[e].depth, alone.depth, cv::NORM_INF), 0.0) << "k " << ks[e];
+    }
+  }
+}
+
 }  // namespace
 }  // namespace s3d

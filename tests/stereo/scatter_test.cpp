@@ -53,6 +53,17 @@ TEST(Scatter, WritesTheLinksThatLinkItemsComputesAndEmptiesStaleBins) {
         ASSERT_EQ(reused.shift[b], it.shift[b]);
       }
       resolveHoles(reused, HoleFill::Stretch);  // leaves fill classes behind for the next row
+      // The other eye of a symmetric pair first, then this one reusing its source links.
+      ItemBuffer pair;
+      sizeItems(pair, outW);
+      scatterItems(pair, d.data(), key.data(), srcW, margin, -k);
+      scatterItems(pair, d.data(), key.data(), srcW, margin, k, true);
+      for (int j = 0; j < bins; ++j) {
+        const size_t b = size_t(j);
+        ASSERT_EQ(pair.key[b], it.key[b]) << "trial " << trial << " bin " << j;
+        ASSERT_EQ(pair.link[b], it.link[b]) << "trial " << trial << " bin " << j;
+        ASSERT_EQ(pair.same[b], it.same[b]) << "trial " << trial << " bin " << j;
+      }
       linkItems(it);
       for (int j = 0; j + 1 < bins; ++j) {
         ASSERT_EQ(link[size_t(j)], it.link[size_t(j)]) << "trial " << trial << " k " << k << " pair " << j;
