@@ -68,19 +68,26 @@ int positionsRange(float* srcX, const ItemBuffer& it, int x0, int x1) {
   // Pixel centers, exact up to 2^23.
   __m128 c = _mm_add_ps(_mm_set1_ps(float(x0)), _mm_setr_ps(0.5f, 1.5f, 2.5f, 3.5f));
   __m128i occupiedCount = _mm_setzero_si128();
+  // The slope across each pixel's right pair (x, x + 1): 1 without a link (the division of
+  // an unlinked, possibly stale pair is masked). A pixel's left pair is the previous
+  // pixel's right one: lanes shifted by one, carried from group to group.
+  auto rightSlope = [&](int j) {
+    return link[j] != 0.f ? (o[j + 1] - o[j]) / (n[j + 1] - n[j]) : 1.f;
+  };
+  __m128 gBefore = _mm_set1_ps(x + 4 <= x1 ? rightSlope(x - 1) : 1.f);  // lane 3: pixel x - 1
   for (; x + 4 <= x1; x += 4, c = _mm_add_ps(c, four)) {
-    const __m128 nM = _mm_loadu_ps(n + x - 1), n0 = _mm_loadu_ps(n + x), nP = _mm_loadu_ps(n + x + 1);
-    const __m128 oM = _mm_loadu_ps(o + x - 1), o0 = _mm_loadu_ps(o + x), oP = _mm_loadu_ps(o + x + 1);
+    const __m128 n0 = _mm_loadu_ps(n + x), nP = _mm_loadu_ps(n + x + 1);
+    const __m128 o0 = _mm_loadu_ps(o + x), oP = _mm_loadu_ps(o + x + 1);
     const __m128 k0 = _mm_loadu_ps(key + x), kP = _mm_loadu_ps(key + x + 1);
-    const __m128 lM = _mm_loadu_ps(link + x - 1), l0 = _mm_loadu_ps(link + x);
+    const __m128 l0 = _mm_loadu_ps(link + x);
     const __m128 left = _mm_cmpgt_ps(n0, c);
-    // The bracket's slope d oldX / d newX across its link, 1 without one (the division of
-    // an unlinked, possibly stale bracket is masked).
-    const __m128 dO = _mm_or_ps(_mm_and_ps(left, _mm_sub_ps(o0, oM)), _mm_andnot_ps(left, _mm_sub_ps(oP, o0)));
-    const __m128 dN = _mm_or_ps(_mm_and_ps(left, _mm_sub_ps(n0, nM)), _mm_andnot_ps(left, _mm_sub_ps(nP, n0)));
-    const __m128 linked = _mm_cmpneq_ps(_mm_or_ps(_mm_and_ps(left, lM), _mm_andnot_ps(left, l0)),
-                                        _mm_setzero_ps());
-    const __m128 g = _mm_or_ps(_mm_and_ps(linked, _mm_div_ps(dO, dN)), _mm_andnot_ps(linked, _mm_set1_ps(1.f)));
+    const __m128 linkedR = _mm_cmpneq_ps(l0, _mm_setzero_ps());
+    const __m128 gR = _mm_or_ps(_mm_and_ps(linkedR, _mm_div_ps(_mm_sub_ps(oP, o0), _mm_sub_ps(nP, n0))),
+                                _mm_andnot_ps(linkedR, _mm_set1_ps(1.f)));
+    const __m128 gL = _mm_castsi128_ps(_mm_or_si128(_mm_slli_si128(_mm_castps_si128(gR), 4),
+                                                    _mm_srli_si128(_mm_castps_si128(gBefore), 12)));
+    gBefore = gR;
+    const __m128 g = _mm_or_ps(_mm_and_ps(left, gL), _mm_andnot_ps(left, gR));
     const __m128 vOwn = _mm_add_ps(o0, _mm_mul_ps(_mm_sub_ps(c, n0), g));
     const __m128 otherWins = _mm_andnot_ps(
         left, _mm_and_ps(_mm_cmpeq_ps(l0, _mm_setzero_ps()),

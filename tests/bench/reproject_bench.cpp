@@ -54,6 +54,25 @@ const BenchFrame& frame() {
   return f;
 }
 
+// The same color with slanted planes for depth (inverse depth affine in x, a different
+// slope in every band of rows, depth edges between bands of columns): no two neighbouring
+// pixels share a shift, so every pixel takes the kernel's general raster path.
+const BenchFrame& slantedFrame() {
+  static const BenchFrame f = [] {
+    BenchFrame b;
+    b.color = frame().color;
+    b.depth.create(kH, kW, CV_32FC1);
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x) {
+        const float slope = 1e-4f * float(1 + (y / 90) % 7) * ((x / 240) % 2 ? 1.f : -1.f);
+        const float w = 0.25f + 0.1f * float((x / 240) % 3) + slope * float(x % 240);  // 1/z
+        b.depth.at<float>(y, x) = 1.f / w;
+      }
+    return b;
+  }();
+  return f;
+}
+
 s3d::StereoRig rig() {
   s3d::StereoRig r;
   r.focalPx = s3d::focalFromFov(60, kW);
@@ -69,6 +88,21 @@ void BM_StereoBothEyes(benchmark::State& state) {
   const s3d::StereoRig r = rig();
   std::vector<s3d::EyeResult> out;  // reused: steady state of a sequence, as for the baselines
   s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, {});  // first touch of the pages
+  for (auto _ : state) {
+    s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, {});
+    benchmark::DoNotOptimize(out[0].color.data);
+  }
+}
+
+// Finer: the general path alone (no chains of one shift), to see what content that is not
+// made of fronto-parallel surfaces costs. Not one of the three contenders.
+void BM_StereoBothEyesSlanted(benchmark::State& state) {
+  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
+  const auto& f = slantedFrame();
+  const s3d::EyeView eyes[2] = {{"left", -0.5}, {"right", 0.5}};
+  const s3d::StereoRig r = rig();
+  std::vector<s3d::EyeResult> out;
+  s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, {});
   for (auto _ : state) {
     s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, {});
     benchmark::DoNotOptimize(out[0].color.data);
@@ -118,6 +152,7 @@ void BM_MemcpySameBytes(benchmark::State& state) {
 }
 
 BENCHMARK(BM_StereoBothEyes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_StereoBothEyesSlanted)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TwoRemaps)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_MemcpySameBytes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
