@@ -10,6 +10,7 @@
 #include <cstring>
 #include <map>
 #include <random>
+#include <set>
 
 #include <opencv2/imgproc.hpp>
 #include <tbb/blocked_range.h>
@@ -156,15 +157,27 @@ BENCHMARK(BM_StereoBothEyesSlanted)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecon
 BENCHMARK(BM_TwoRemaps)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_MemcpySameBytes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Remembers each run's real time so that main() can print the ratios of the same run.
+// Remembers each run's real time so that main() can print the ratios of the same run: the
+// median when repetitions give one (also with --benchmark_report_aggregates_only, which
+// reports no single runs), else the run itself.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   std::map<std::string, double> ms;
   void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs)
-      if (r.run_type == Run::RT_Iteration) ms[r.benchmark_name()] = r.GetAdjustedRealTime();
+    for (const Run& r : runs) {
+      const std::string name = r.run_name.str();
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
+        ms[name] = r.GetAdjustedRealTime();
+        medians.insert(name);
+      } else if (r.run_type == Run::RT_Iteration && !medians.count(name)) {
+        ms[name] = r.GetAdjustedRealTime();
+      }
+    }
     ConsoleReporter::ReportRuns(runs);
   }
+
+ private:
+  std::set<std::string> medians;
 };
 
 }  // namespace
