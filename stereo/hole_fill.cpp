@@ -1,10 +1,12 @@
 // Hole pass of one row (../shared/DESIGN.md, step 3). Most bins are occupied and linked,
-// so the pass is a vectorized sweep (links and interpolation slopes) followed by two serial
-// walks, for cracks and for empty runs, that skip four linked bins per test and stop only
-// where a link is missing: every crack candidate and every empty bin follows one.
+// so the pass is a vectorized sweep (links; in the kernel the scatter writes them) and one
+// vectorized scan for the pairs without a link, followed by two serial walks over those
+// pairs only, for cracks and for empty runs: every crack candidate and every empty bin
+// follows a missing link.
 #include "stereo/hole_fill.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -21,20 +23,6 @@ inline bool occupied(const ItemBuffer& it, int j) { return it.key[j] < kEmptyKey
 
 inline float binCenter(int j) { return float(j - 1) + 0.5f; }  // bin index j holds pixel j-1
 
-// The first j' >= j with link[j'] == 0. Links are exactly 1.f or 0.f and are padded with
-// zeros past the last bin (whose own link is 0), so the loop always stops.
-inline int nextUnlinked(const float* link, int j) {
-  constexpr uint64_t kTwoLinks = 0x3F8000003F800000ull;  // two floats 1.f
-  for (;; j += 4) {
-    uint64_t w0, w1;
-    std::memcpy(&w0, link + j, 8);
-    std::memcpy(&w1, link + j + 2, 8);
-    if ((w0 & w1) != kTwoLinks) break;
-  }
-  while (link[j] != 0.f) ++j;
-  return j;
-}
-
 void setItem(ItemBuffer& it, int j, float oldX, float key, float shift, PixelClass c) {
   it.newX[j] = binCenter(j);
   it.oldX[j] = oldX;
@@ -43,11 +31,8 @@ void setItem(ItemBuffer& it, int j, float oldX, float key, float shift, PixelCla
   it.cls[j] = uint8_t(c);
 }
 
-// Links bins j and j + 1 (both hold items) and records the slope between their items.
-inline void setLink(ItemBuffer& it, int j) {
-  it.link[j] = 1.f;
-  it.slope[j] = (it.oldX[j + 1] - it.oldX[j]) / (it.newX[j + 1] - it.newX[j]);
-}
+// Links bins j and j + 1 (both hold items).
+inline void setLink(ItemBuffer& it, int j) { it.link[j] = 1.f; }
 
 // Fills bins [first, last] from the item at `from`, which lies beyond one end of the run.
 // Stretch repeats the item's source position; mirror reflects the source texture about it.
@@ -84,51 +69,73 @@ bool itemsConnected(const ItemBuffer& it, int a, int b) {
 
 void linkItems(ItemBuffer& it) {
   const int bins = it.width + 2;
-  it.slope.resize(size_t(bins));
-  it.link.resize(size_t(bins) + 4);
-  // Branch-free: empty bins hold stale positions, which the occupancy test masks out (and
-  // the stale slope is replaced by 1, so nothing non-finite survives).
+  it.link.resize(size_t(bins + kLinkPadding));
+  it.same.resize(size_t(bins + kLinkPadding));
+  // Branch-free: empty bins hold stale positions, which the occupancy test masks out.
   const float* key = it.key.data();
-  const float* newX = it.newX.data();
   const float* oldX = it.oldX.data();
   const float* shift = it.shift.data();
   float* link = it.link.data();
-  float* slope = it.slope.data();
+  float* same = it.same.data();
   int j = 0;
 #if defined(__SSE2__)
-  // Links and slopes in one pass (GCC if-converts the scalar form only as two loops).
+  // Links and `same` in one pass (GCC if-converts the scalar form only as two loops).
   const __m128 inf = _mm_set1_ps(kEmptyKey), one = _mm_set1_ps(1.f);
   const __m128 adjacent = _mm_set1_ps(kAdjacentSrcPx), continuous = _mm_set1_ps(kContinuousShiftPx);
   const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
   for (; j + 4 < bins; j += 4) {
     const __m128 dO = _mm_sub_ps(_mm_loadu_ps(oldX + j + 1), _mm_loadu_ps(oldX + j));
     const __m128 dS = _mm_sub_ps(_mm_loadu_ps(shift + j + 1), _mm_loadu_ps(shift + j));
-    const __m128 dN = _mm_sub_ps(_mm_loadu_ps(newX + j + 1), _mm_loadu_ps(newX + j));
     const __m128 linked = _mm_and_ps(
         _mm_and_ps(_mm_cmplt_ps(_mm_loadu_ps(key + j), inf), _mm_cmplt_ps(_mm_loadu_ps(key + j + 1), inf)),
         _mm_and_ps(_mm_cmple_ps(_mm_and_ps(dO, absMask), adjacent),
                    _mm_cmplt_ps(_mm_and_ps(dS, absMask), continuous)));
     _mm_storeu_ps(link + j, _mm_and_ps(linked, one));
-    _mm_storeu_ps(slope + j, _mm_or_ps(_mm_and_ps(linked, _mm_div_ps(dO, dN)), _mm_andnot_ps(linked, one)));
+    const __m128 chained = _mm_and_ps(_mm_and_ps(linked, _mm_cmpeq_ps(dO, one)),
+                                      _mm_cmpeq_ps(dS, _mm_setzero_ps()));
+    _mm_storeu_ps(same + j, _mm_and_ps(chained, one));
   }
 #endif
-  for (; j + 1 < bins; ++j) {
-    const bool linked = (key[j] < kEmptyKey) & (key[j + 1] < kEmptyKey) &
-                        (std::fabs(oldX[j + 1] - oldX[j]) <= kAdjacentSrcPx) &
-                        (std::fabs(shift[j + 1] - shift[j]) < kContinuousShiftPx);
-    link[j] = linked ? 1.f : 0.f;
-    slope[j] = linked ? (oldX[j + 1] - oldX[j]) / (newX[j + 1] - newX[j]) : 1.f;
-  }
-  std::fill_n(link + bins - 1, 5, 0.f);  // the last bin, then the padding
-  slope[bins - 1] = 1.f;
+  for (; j + 1 < bins; ++j) linkPair(it, j);
+  std::fill_n(link + bins - 1, kLinkPadding + 1, 0.f);  // the last bin, then the padding
+  std::fill_n(same + bins - 1, kLinkPadding + 1, 0.f);
 }
 
-void removeCracks(ItemBuffer& it) {
+namespace {
+
+// Every pair j in [0, bins - 1) with link[j] == 0, ascending. Most pairs are linked: the
+// scan tests 16 links at once. Both walks below visit only these pairs, and neither
+// changes a link the other (or its own walk ahead) still reads.
+void listUnlinked(ItemBuffer& it) {
+  const int pairs = it.width + 1;
+  const float* link = it.link.data();
+  std::vector<int32_t>& out = it.unlinked;
+  out.clear();
+  int j = 0;
+#if defined(__SSE2__)
+  // Links are 1.f or 0.f: as int32 they saturate to 0x7fff / 0 when packed to int16, and
+  // to 0x7f / 0 as bytes; one byte compare with zero marks the unlinked ones.
+  for (; j + 16 <= pairs; j += 16) {
+    const __m128i l0 = _mm_castps_si128(_mm_loadu_ps(link + j));
+    const __m128i l1 = _mm_castps_si128(_mm_loadu_ps(link + j + 4));
+    const __m128i l2 = _mm_castps_si128(_mm_loadu_ps(link + j + 8));
+    const __m128i l3 = _mm_castps_si128(_mm_loadu_ps(link + j + 12));
+    const __m128i bytes = _mm_packs_epi16(_mm_packs_epi32(l0, l1), _mm_packs_epi32(l2, l3));
+    unsigned m = unsigned(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_setzero_si128())));
+    for (; m != 0; m &= m - 1) out.push_back(j + std::countr_zero(m));
+  }
+#endif
+  for (; j < pairs; ++j)
+    if (link[j] == 0.f) out.push_back(j);
+}
+
+void removeListedCracks(ItemBuffer& it) {
   const int bins = it.width + 2;
   const float* link = it.link.data();
   // Only an item linked to neither bin neighbour can be a crack: visit bins m whose left
-  // link is missing (the walk), then test the right link and occupancy.
-  for (int j = nextUnlinked(link, 0); j + 2 < bins; j = nextUnlinked(link, j + 1)) {
+  // link is missing, then test the right link and occupancy.
+  for (const int j : it.unlinked) {
+    if (j + 2 >= bins) break;
     const int m = j + 1;
     if (link[m] != 0.f || !occupied(it, m)) continue;
     int a = m - 1, b = m + 1;
@@ -142,18 +149,20 @@ void removeCracks(ItemBuffer& it) {
   }
 }
 
-void fillHoles(ItemBuffer& it, HoleFill fill) {
+void fillListedHoles(ItemBuffer& it, HoleFill fill) {
   const int bins = it.width + 2;
-  const float* link = it.link.data();
+  const int32_t* u = it.unlinked.data();
+  const int32_t* uEnd = u + it.unlinked.size();
   // The first empty bin >= j, or bins. An empty bin has no link on its left.
   auto nextEmpty = [&](int j) {
     if (j < bins && !occupied(it, j)) return j;
-    for (j = nextUnlinked(link, j); j + 1 < bins; j = nextUnlinked(link, j + 1))
-      if (!occupied(it, j + 1)) return j + 1;
+    while (u != uEnd && *u < j) ++u;
+    for (; u != uEnd && *u + 1 < bins; ++u)
+      if (!occupied(it, *u + 1)) return *u + 1;
     return bins;
   };
   // Empty runs [first, next): classify by the occupied bins around them. Filling links
-  // only bins before `next`, so the walk ahead is unaffected.
+  // only pairs before `next`, so the walk ahead is unaffected.
   for (int j = nextEmpty(0); j < bins; j = nextEmpty(j)) {
     const int first = j;
     while (j < bins && !occupied(it, j)) ++j;
@@ -171,10 +180,27 @@ void fillHoles(ItemBuffer& it, HoleFill fill) {
   }
 }
 
+}  // namespace
+
+void removeCracks(ItemBuffer& it) {
+  listUnlinked(it);
+  removeListedCracks(it);
+}
+
+void fillHoles(ItemBuffer& it, HoleFill fill) {
+  listUnlinked(it);
+  fillListedHoles(it, fill);
+}
+
 void resolveHoles(ItemBuffer& it, HoleFill fill) {
   linkItems(it);
-  removeCracks(it);
-  fillHoles(it, fill);
+  resolveScatteredHoles(it, fill);
+}
+
+void resolveScatteredHoles(ItemBuffer& it, HoleFill fill) {
+  listUnlinked(it);  // crack removal changes no link: one list serves both walks
+  removeListedCracks(it);
+  fillListedHoles(it, fill);
 }
 
 }  // namespace s3d
