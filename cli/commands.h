@@ -18,5 +18,6 @@ Command addConvertCommand(CLI::App& root);  // convert.cpp
 Command addInspectCommand(CLI::App& root);  // inspect.cpp
 Command addSampleCommand(CLI::App& root);   // sample.cpp
 Command addRenderCommand(CLI::App& root);   // render.cpp
+Command addCompareCommand(CLI::App& root);  // compare.cpp
 
 }  // namespace s3d::cli

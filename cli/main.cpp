@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
       s3d::cli::addInspectCommand(app),
       s3d::cli::addSampleCommand(app),
       s3d::cli::addRenderCommand(app),
+      s3d::cli::addCompareCommand(app),
   };
   try {
     app.parse(argc, argv);
