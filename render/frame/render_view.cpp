@@ -21,7 +21,7 @@ void renderView(RenderedView& out, const Scene& scene, std::span<const DrawItem>
   if (!(std::isfinite(settings.preExposure) && settings.preExposure > 0))
     throw std::invalid_argument("render: pre-exposure must be finite and > 0");
   auto t = Clock::now();
-  rasterize(out.gbuffer, cam, items, settings.raster);
+  rasterize(out.gbuffer, out.scratch, cam, items, settings.raster);
   out.times.rasterMs = msSince(t);
   t = Clock::now();
   shadeFrame(out.buffer, out.gbuffer, cam, scene);

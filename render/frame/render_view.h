@@ -29,6 +29,7 @@ struct RenderedView {
   GBuffer gbuffer;  // depth (planar z, +inf sky), normals, positions, uv, ids
   cv::Mat buffer;   // CV_32FC3: what the render target holds, s * radiance after encode/decode
   ViewTimes times;
+  RasterScratch scratch;  // the rasterizer's working memory, kept from frame to frame
 };
 
 // Renders `items` as seen by `cam` into `out`, reusing out's planes when their size is

@@ -5,6 +5,7 @@
 // Half is signed, so negatives are kept (SH irradiance can be negative); only the magnitude
 // clamps to 65504 (values >= 65520 would otherwise round to Inf). NaN stores +0.
 
+#include <cstddef>
 #include <cstdint>
 
 namespace s3d {
@@ -16,5 +17,9 @@ inline constexpr float kHalfMax = 65504.0f;
 std::uint16_t encodeHalf(float value);
 // Half bits to float, exact. Inf/NaN codes decode as such (encodeHalf never produces them).
 float decodeHalf(std::uint16_t bits);
+
+// values[i] = decodeHalf(encodeHalf(values[i])) for i < count, in place, bit for bit, four
+// floats at a time (SSE2): what a 16F render target hands back (storeThroughFormat's 16f path).
+void roundTripHalf(float* values, std::size_t count);
 
 }  // namespace s3d

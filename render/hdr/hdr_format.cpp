@@ -168,6 +168,10 @@ cv::Mat decodeImage(const cv::Mat& stored, HdrFormat format) {
 void storeThroughFormat(cv::Mat& linearRgb, HdrFormat format) {
   requireLinearRgb(linearRgb, "storeThroughFormat");
   if (format == HdrFormat::Float32) return;
+  if (format == HdrFormat::Half16) {  // the default target: a vectorized round trip, same bits
+    forEachRow(linearRgb.rows, [&](int y) { roundTripHalf(linearRgb.ptr<float>(y), std::size_t(linearRgb.cols) * 3); });
+    return;
+  }
   withCodec(format, [&]<class Codec>(Codec) {
     forEachRow(linearRgb.rows, [&](int y) {
       auto* row = linearRgb.ptr<cv::Vec3f>(y);

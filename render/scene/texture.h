@@ -31,7 +31,8 @@ cv::Vec3f albedoAt(const ProceduralTexture& tex, cv::Vec2f uv, float footprintM)
 float textureMix(const ProceduralTexture& tex, cv::Vec2f uv, float footprintM);
 
 // The square wave that is +1 on [0, period) and -1 on [period, 2*period), filtered by a tent of
-// half-width halfWidth (>= 0; below period * 1e-4 it is point sampled). In [-1, 1].
-double filteredSquareWave(double x, double period, double halfWidth);
+// half-width halfWidth (>= 0; below period * 1e-4 it is point sampled). In [-1, 1]; accurate
+// to a few float ulps of 1 for any halfWidth (no cancellation for narrow footprints).
+float filteredSquareWave(float x, float period, float halfWidth);
 
 }  // namespace s3d

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace s3d {
@@ -81,10 +82,31 @@ TEST(SceneTexture, HugeFootprintGivesTheAverageColour) {
 
 TEST(SceneTexture, FilteredSquareWaveDecaysWithFootprint) {
   // The tent's response at frequency 1/(2p) is sinc^2(w/2p): at w = 4p the wave is gone.
-  for (double x = 0.05; x < 4; x += 0.173) EXPECT_NEAR(filteredSquareWave(x, 1.0, 4.0), 0.0, 1e-9) << x;
-  EXPECT_DOUBLE_EQ(filteredSquareWave(0.5, 1.0, 0.0), 1.0);
-  EXPECT_DOUBLE_EQ(filteredSquareWave(1.5, 1.0, 0.0), -1.0);
-  EXPECT_NEAR(filteredSquareWave(1.0, 1.0, 0.5), 0.0, 1e-12);  // centred on an edge
+  // (Single precision: the second difference at w = 4p loses a few ulps of p^2 / w^2.)
+  for (float x = 0.05f; x < 4; x += 0.173f) EXPECT_NEAR(filteredSquareWave(x, 1.0f, 4.0f), 0.0f, 1e-6f) << x;
+  EXPECT_EQ(filteredSquareWave(0.5f, 1.0f, 0.0f), 1.0f);
+  EXPECT_EQ(filteredSquareWave(1.5f, 1.0f, 0.0f), -1.0f);
+  EXPECT_EQ(filteredSquareWave(1.0f, 1.0f, 0.5f), 0.0f);  // centred on an edge
+}
+
+// The tent-filtered square wave as the second difference of its second antiderivative, in
+// double: the closed form the float implementation must equal up to rounding.
+double squareWaveReference(double x, double p, double w) {
+  auto k = [p](double t) {
+    t -= 2 * p * std::floor(t / (2 * p));
+    return t <= p ? 0.5 * t * t - 0.5 * p * t : 1.5 * p * (t - p) - 0.5 * (t * t - p * p);
+  };
+  return std::clamp((k(x + w) - 2 * k(x) + k(x - w)) / (w * w), -1.0, 1.0);
+}
+
+TEST(SceneTexture, FilteredSquareWaveIsTheTentFilteredWaveForNarrowAndWideFootprints) {
+  // Narrow footprints far from the origin are where a float second difference would cancel.
+  for (float p : {0.15f, 1.0f, 1.5f})
+    for (float w : {2e-4f, 3e-3f, 0.05f, 0.3f, 0.5f, 0.7f, 2.5f})
+      for (float x : {0.013f, 0.49f, 1.0f, 7.77f, -12.3f, 431.7f}) {
+        const float xs = x * p, ws = w * p;
+        EXPECT_NEAR(filteredSquareWave(xs, p, ws), squareWaveReference(xs, p, ws), 2e-4) << xs << " " << p << " " << ws;
+      }
 }
 
 TEST(SceneTexture, NoiseIsDeterministicAndDependsOnTheSeed) {
