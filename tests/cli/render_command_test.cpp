@@ -62,7 +62,7 @@ TEST_F(Render, WritesCenterDisplayAndTrueEyesPerFrame) {
 
 TEST_F(Render, ConvertTakesTheRigFromTheHeaderAndMatchesRenderStereo) {
   const RunResult r = runS3d("render " + q(clip_) + " -o " + q(dir_ / "out") +
-                             " --frames 1 --width 96 --height 54 --overscan 4 --stereo --quiet");
+                             " --width 96 --height 54 --overscan 4 --stereo --quiet");  // frame 1 is pre-exposed
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const RunResult c = runS3d("convert --color " + q(dir_ / "out" / "center.0001.exr") + " --pixel-type half -o " +
                              q(dir_ / "conv" / "%V.exr"));
