@@ -38,6 +38,7 @@ struct ConvertOptions {
   std::string output;  // pattern: %V / %v, # / %04d; or a video file
   std::optional<Layout> layout;
   std::optional<PixelType> pixelType;
+  ExrCompression compression = ExrCompression::Zip;
   std::string diagnosticsDir;
   std::string statsPath;
   // Batch:
@@ -142,7 +143,7 @@ int runConvert(ConvertOptions& o) {
     if (video)
       video->write(f);
     else
-      writeLayout(f, layout, o.output, o.pixelType);
+      writeLayout(f, layout, o.output, o.pixelType, o.compression);
     if (!o.diagnosticsDir.empty()) writeDiagnostics(f, o.diagnosticsDir);
   };
   nlohmann::json frameStats = nlohmann::json::array();
@@ -206,6 +207,12 @@ Command addConvertCommand(CLI::App& root) {
                 {{"half", PixelType::Half}, {"float", PixelType::Float},
                  {"uint8", PixelType::UInt8}, {"uint16", PixelType::UInt16}},
                 "Stored pixel type (default from the extension)");
+  addEnumOption(*app, "--exr-compression", o->compression,
+                {{"none", ExrCompression::None}, {"rle", ExrCompression::Rle}, {"zips", ExrCompression::Zips},
+                 {"zip", ExrCompression::Zip}, {"piz", ExrCompression::Piz}, {"pxr24", ExrCompression::Pxr24},
+                 {"b44", ExrCompression::B44}, {"dwaa", ExrCompression::Dwaa}, {"dwab", ExrCompression::Dwab}},
+                "EXR compression (default zip; piz writes faster on any content, files ~40% larger; "
+                "pxr24, b44, dwaa, dwab are lossy)");
   app->add_option("--diagnostics", o->diagnosticsDir,
                   "Folder for per-eye diagnostics images and stats JSON");
   app->add_option("--stats", o->statsPath, "JSON file with per-frame statistics");

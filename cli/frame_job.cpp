@@ -148,7 +148,7 @@ std::vector<std::string> layoutFiles(Layout layout, const std::string& pattern, 
 }
 
 void writeLayout(ConvertedFrame& f, Layout layout, const std::string& pattern,
-                 std::optional<PixelType> type) {
+                 std::optional<PixelType> type, ExrCompression compression) {
   if (f.packed.empty()) packLayout(f, layout);
   const auto start = Clock::now();
   const int frame = f.frame;
@@ -159,15 +159,19 @@ void writeLayout(ConvertedFrame& f, Layout layout, const std::string& pattern,
   packed.channels = f.input.colorChannels;
   packed.transfer = f.input.transfer;
   packed.attributes = {kNoTimestamp};
+  packed.compression = compression;
+  auto eye = [&](size_t i) {
+    ImageToWrite img = eyeImage(f, i, true);
+    img.compression = compression;
+    return img;
+  };
   switch (layout) {
     case Layout::Separate:
       for (size_t i = 0; i < f.eyes.size(); ++i)
-        writeImage(expandPattern(pattern, frame, f.rig.eyes[i].name), eyeImage(f, i, true), frame,
-                   type);
+        writeImage(expandPattern(pattern, frame, f.rig.eyes[i].name), eye(i), frame, type);
       break;
     case Layout::StereoExr:
-      writeStereoExr(path, eyeImage(f, 0, true), eyeImage(f, 1, true), frame,
-                     type.value_or(PixelType::Half));
+      writeStereoExr(path, eye(0), eye(1), frame, type.value_or(PixelType::Half));
       break;
     case Layout::Anaglyph:
       packed.channels = {"R", "G", "B"};

@@ -86,6 +86,6 @@ std::vector<std::string> layoutFiles(Layout layout, const std::string& outputPat
 // No file gets a time stamp (OIIO would add the write time as DateTime / EXR capDate), so
 // the same input gives the same bytes: a resumed farm run equals an uninterrupted one.
 void writeLayout(ConvertedFrame& f, Layout layout, const std::string& outputPattern,
-                 std::optional<PixelType> type);
+                 std::optional<PixelType> type, ExrCompression compression = ExrCompression::Zip);
 
 }  // namespace s3d::cli

@@ -63,6 +63,12 @@ struct Image {
 // Integer files (8/16/32-bit) are Transfer::SRGB, float and half files Transfer::Linear.
 Image readImage(const std::string& path, int frame);
 
+// EXR compression (OpenEXR's methods). Lossless: none, rle, zips (one scanline), zip (16
+// scanlines, the default), piz (wavelet: faster to write than zip and about as fast on any
+// content, files ~40% larger on rendered frames). Lossy: pxr24 (float to 24 bits), b44, dwaa, dwab.
+enum class ExrCompression { None, Rle, Zips, Zip, Piz, Pxr24, B44, Dwaa, Dwab };
+const char* exrCompressionName(ExrCompression c);  // "none", "rle", "zips", "zip", "piz", ...
+
 // One image to write: channels in order with names; a separate float depth plane is
 // appended as channel "Z" (float) in formats that hold it (EXR), dropped elsewhere.
 struct ImageToWrite {
@@ -78,6 +84,7 @@ struct ImageToWrite {
   // String attributes for the header, e.g. "s3d:convergence". EXR and PNG (text chunks)
   // keep them; TIFF drops them (OIIO has no place for arbitrary TIFF metadata).
   std::vector<std::pair<std::string, std::string>> attributes;
+  ExrCompression compression = ExrCompression::Zip;  // EXR only
 };
 
 // The pixel type an extension implies (case-insensitive): .exr -> Half, .png/.jpg/.jpeg ->

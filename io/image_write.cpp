@@ -100,6 +100,21 @@ void writeWithOiio(const std::string& tmpPath, const OIIO::ImageSpec& spec, cons
 
 }  // namespace
 
+const char* exrCompressionName(ExrCompression c) {
+  switch (c) {
+    case ExrCompression::None: return "none";
+    case ExrCompression::Rle: return "rle";
+    case ExrCompression::Zips: return "zips";
+    case ExrCompression::Zip: return "zip";
+    case ExrCompression::Piz: return "piz";
+    case ExrCompression::Pxr24: return "pxr24";
+    case ExrCompression::B44: return "b44";
+    case ExrCompression::Dwaa: return "dwaa";
+    case ExrCompression::Dwab: return "dwab";
+  }
+  return "zip";
+}
+
 PixelType defaultPixelType(const std::string& path) {
   if (const auto t = typeForExtension(path)) return *t;
   throw IoError(path + ": " + unknownExtension(path));
@@ -129,6 +144,7 @@ void writeImage(const std::string& path, const ImageToWrite& image, int frame,
     if (!planes.empty()) data = withPlanes(data, planes, path, frame);
   }
   OIIO::ImageSpec spec = makeSpec(data, names, t, int(planes.size()), zIndex);
+  if (lowerExtension(path) == ".exr") spec.attribute("compression", exrCompressionName(image.compression));
   for (const auto& [name, value] : image.attributes) spec.attribute(name, value);
   try {
     writeAtomically(path,

@@ -29,6 +29,21 @@ namespace {
 
 const Imf::StringVector kViews = {"left", "right"};
 
+Imf::Compression imfCompression(ExrCompression c) {
+  switch (c) {
+    case ExrCompression::None: return Imf::NO_COMPRESSION;
+    case ExrCompression::Rle: return Imf::RLE_COMPRESSION;
+    case ExrCompression::Zips: return Imf::ZIPS_COMPRESSION;
+    case ExrCompression::Zip: return Imf::ZIP_COMPRESSION;
+    case ExrCompression::Piz: return Imf::PIZ_COMPRESSION;
+    case ExrCompression::Pxr24: return Imf::PXR24_COMPRESSION;
+    case ExrCompression::B44: return Imf::B44_COMPRESSION;
+    case ExrCompression::Dwaa: return Imf::DWAA_COMPRESSION;
+    case ExrCompression::Dwab: return Imf::DWAB_COMPRESSION;
+  }
+  return Imf::ZIP_COMPRESSION;
+}
+
 // One eye ready to write; the planes stay alive until the file is written.
 struct Eye {
   cv::Mat values;  // CV_32FC(n) or CV_16FC(n): linear, in the file's pixel type
@@ -148,6 +163,7 @@ void writeStereoExr(const std::string& path, const ImageToWrite& left, const Ima
                       std::to_string(r.values.rows));
   try {
     Imf::Header header(l.values.cols, l.values.rows);
+    header.compression() = imfCompression(left.compression);
     Imf::addMultiView(header, kViews);
     Imf::FrameBuffer frameBuffer;
     addEye(l, 0, header, frameBuffer);

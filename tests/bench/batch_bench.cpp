@@ -61,11 +61,12 @@ const fs::path& inputDir() {
   return dir;
 }
 
-void BM_ConvertSequence(benchmark::State& state, bool flat) {
+void BM_ConvertSequence(benchmark::State& state, bool flat, const char* compression) {
   const fs::path& d = inputDir();
   const std::string frames = "1-" + std::to_string(frameCount());
   std::vector<std::string> args = {"convert", "--color", (d / "in" / "center.####.exr").string(),
                                    "--frames", frames, "--layout", "stereo-exr", "--quiet",
+                                   "--exr-compression", compression,
                                    "-o", (d / (flat ? "flat" : "stereo") / "stereo.####.exr").string()};
   if (flat) args.push_back("--flat");
   for (auto _ : state)
@@ -74,9 +75,16 @@ void BM_ConvertSequence(benchmark::State& state, bool flat) {
                                              benchmark::Counter::kIsRate);
 }
 
-BENCHMARK_CAPTURE(BM_ConvertSequence, flat, true)
+// zip (the default) compresses the two identical views of --flat far better than two real
+// eyes (7.0 vs 10.6 MB a frame here), which makes the baseline's writes cheaper; piz costs the
+// same on any content, so its pair isolates what the conversion itself costs.
+BENCHMARK_CAPTURE(BM_ConvertSequence, zip_flat, true, "zip")
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1)->Repetitions(3);
-BENCHMARK_CAPTURE(BM_ConvertSequence, stereo, false)
+BENCHMARK_CAPTURE(BM_ConvertSequence, zip_stereo, false, "zip")
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1)->Repetitions(3);
+BENCHMARK_CAPTURE(BM_ConvertSequence, piz_flat, true, "piz")
+    ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1)->Repetitions(3);
+BENCHMARK_CAPTURE(BM_ConvertSequence, piz_stereo, false, "piz")
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1)->Repetitions(3);
 
 class MedianReporter : public benchmark::ConsoleReporter {
@@ -97,14 +105,16 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   MedianReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  double flat = 0, stereo = 0;
-  for (const auto& [name, s] : reporter.seconds) {
-    if (name.find("flat") != std::string::npos) flat = s;
-    if (name.find("stereo") != std::string::npos) stereo = s;
+  for (const char* c : {"zip", "piz"}) {
+    double flat = 0, stereo = 0;
+    for (const auto& [name, s] : reporter.seconds) {
+      if (name.find(std::string(c) + "_flat") != std::string::npos) flat = s;
+      if (name.find(std::string(c) + "_stereo") != std::string::npos) stereo = s;
+    }
+    if (flat > 0 && stereo > 0)
+      std::printf("%s, %d frames 1920x1080: stereo %.2f fps, conversion off %.2f fps: throughput ratio %.3f\n", c,
+                  frameCount(), frameCount() / stereo, frameCount() / flat, flat / stereo);
   }
-  if (flat > 0 && stereo > 0)
-    std::printf("%d frames 1920x1080: stereo %.2f fps, conversion off %.2f fps: throughput ratio %.3f\n",
-                frameCount(), frameCount() / stereo, frameCount() / flat, flat / stereo);
   benchmark::Shutdown();
   std::error_code ec;
   fs::remove_all(inputDir(), ec);

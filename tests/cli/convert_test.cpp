@@ -2,6 +2,8 @@
 // sequences, --stats and --diagnostics. Inputs are small frames written in the test.
 #include <fstream>
 
+#include <OpenImageIO/imageio.h>
+
 #include <nlohmann/json.hpp>
 
 #include "cli_test_support.h"
@@ -60,6 +62,22 @@ TEST_F(Convert, StereoExrHoldsBothViews) {
   for (const char* view : {"left", "right"})
     EXPECT_EQ(readExrView(out("stereo.exr").string(), view, 0).pixels.size(), cv::Size(64, 32))
         << view;
+}
+
+TEST_F(Convert, ExrCompressionIsTheOneAskedFor) {
+  convert("--layout stereo-exr -o " + q(out("zip.exr")));
+  convert("--layout stereo-exr --exr-compression piz -o " + q(out("piz.exr")));
+  convert("--layout separate --exr-compression zips -o " + q(out("%V.exr")));
+  auto compression = [](const fs::path& p) {
+    auto in = OIIO::ImageInput::open(p.string());
+    return in ? std::string(in->spec().get_string_attribute("compression")) : std::string("(cannot open)");
+  };
+  EXPECT_EQ(compression(out("zip.exr")), "zip");
+  EXPECT_EQ(compression(out("piz.exr")), "piz");
+  EXPECT_EQ(compression(out("left.exr")), "zips");
+  for (const char* view : {"left", "right"})  // both lossless
+    EXPECT_EQ(cv::norm(readExrView(out("zip.exr").string(), view, 0).pixels,
+                       readExrView(out("piz.exr").string(), view, 0).pixels, cv::NORM_INF), 0.0) << view;
 }
 
 TEST_F(Convert, PackedLayoutsHaveTheirSizes) {
