@@ -1,5 +1,7 @@
 #include "cli/frame_job.h"
 
+#include "cli/header_attributes.h"
+
 #include <cctype>
 #include <chrono>
 #include <filesystem>
@@ -18,10 +20,6 @@ using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
-
-// An explicit empty DateTime keeps OIIO from stamping the write time into the file (EXR
-// capDate, TIFF DateTime): reproducible bytes, which resume and farm checks rely on.
-const std::pair<std::string, std::string> kNoTimestamp{"DateTime", ""};
 
 bool isExr(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();

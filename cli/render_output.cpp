@@ -1,5 +1,7 @@
 #include "cli/render_output.h"
 
+#include "cli/header_attributes.h"
+
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -13,34 +15,25 @@
 namespace s3d::cli {
 namespace {
 
-// Shortest text that reads back to the same double ("inf" for infinity).
-std::string number(double v) {
-  char buf[32];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, end);
-}
-
 using Attributes = std::vector<std::pair<std::string, std::string>>;
-// Identical frames give identical files: no write time in the header.
-const std::pair<std::string, std::string> kNoTimestamp{"DateTime", ""};
 
 Attributes rigAttributes(const Camera& cam, const Scene& scene, const RenderedFrame& f, HdrFormat format) {
   Attributes a = {
-      {"s3d:fovDeg", number(cam.fovDeg)},
-      {"s3d:interaxial", number(cam.interaxial)},
-      {"s3d:convergence", number(cam.convergence)},
-      {"s3d:near", number(cam.nearZ)},
-      {"s3d:far", number(cam.farZ)},
+      {"s3d:fovDeg", headerNumber(cam.fovDeg)},
+      {"s3d:interaxial", headerNumber(cam.interaxial)},
+      {"s3d:convergence", headerNumber(cam.convergence)},
+      {"s3d:near", headerNumber(cam.nearZ)},
+      {"s3d:far", headerNumber(cam.farZ)},
       {"s3d:overscanPx", std::to_string(cam.overscanPx)},
-      {"s3d:eyeK", number(cam.eyeK)},
-      {"s3d:exposure", number(f.exposure.exposure)},
-      {"s3d:preExposure", number(f.exposure.preExposure)},
+      {"s3d:eyeK", headerNumber(cam.eyeK)},
+      {"s3d:exposure", headerNumber(f.exposure.exposure)},
+      {"s3d:preExposure", headerNumber(f.exposure.preExposure)},
       {"s3d:hdrFormat", std::string(hdrFormatName(format))},
       kNoTimestamp,
   };
-  if (scene.stereo.zMin > 0) a.emplace_back("s3d:zMin", number(scene.stereo.zMin));
-  if (scene.stereo.dBackPx > 0) a.emplace_back("s3d:dBackPx", number(scene.stereo.dBackPx));
-  if (scene.stereo.dFrontPx > 0) a.emplace_back("s3d:dFrontPx", number(scene.stereo.dFrontPx));
+  if (scene.stereo.zMin > 0) a.emplace_back("s3d:zMin", headerNumber(scene.stereo.zMin));
+  if (scene.stereo.dBackPx > 0) a.emplace_back("s3d:dBackPx", headerNumber(scene.stereo.dBackPx));
+  if (scene.stereo.dFrontPx > 0) a.emplace_back("s3d:dFrontPx", headerNumber(scene.stereo.dFrontPx));
   return a;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/header_attributes.h"
 #include "cli/stereo_options.h"
 #include "io/image_io.h"
 #include "render/sample_scene.h"
@@ -21,13 +22,6 @@ struct SampleOptions {
   bool truth = false;
 };
 
-// Shortest text that reads back to the same double ("inf" for infinity).
-std::string number(double v) {
-  char buf[32];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, end);
-}
-
 void writeView(const std::filesystem::path& path, const SampleCamera& cam) {
   const SampleFrame f = renderSampleScene(cam);
   ImageToWrite img;
@@ -36,11 +30,11 @@ void writeView(const std::filesystem::path& path, const SampleCamera& cam) {
   img.transfer = Transfer::Linear;
   img.depth = f.depth;
   img.attributes = {
-      {"s3d:fovDeg", number(cam.fovDeg)},
-      {"s3d:interaxial", number(cam.interaxial)},
-      {"s3d:convergence", number(cam.convergence)},
+      {"s3d:fovDeg", headerNumber(cam.fovDeg)},
+      {"s3d:interaxial", headerNumber(cam.interaxial)},
+      {"s3d:convergence", headerNumber(cam.convergence)},
       {"s3d:overscanPx", std::to_string(cam.overscanPx)},
-      {"s3d:eyeK", number(cam.eyeK)},
+      {"s3d:eyeK", headerNumber(cam.eyeK)},
   };
   writeImage(path.string(), img, 0, PixelType::Half);
   std::printf("wrote %s (%dx%d)\n", path.string().c_str(), f.color.cols, f.color.rows);
