@@ -57,6 +57,10 @@ struct ParallaxRow {
 // Invalid pixels (NaN, <= 0 for metric kinds, the sentinel) are placed at infinity for the
 // metric kinds and are not scattered at all for the disparity kind (key = +inf); both are
 // flagged kFlagInvalid.
+// True when decodeDepthRow never gives key = +inf for this kind: the metric kinds place
+// invalid pixels at infinity (key -0, finite), only the disparity kind leaves them unscattered.
+inline bool keysAlwaysFinite(DepthKind kind) { return kind != DepthKind::Disparity; }
+
 void decodeDepthRow(const ParallaxRow& out, const float* depth, int n, int y, int srcWidth,
                     int srcHeight, const DepthEncoding& enc, const StereoRig& rig);
 

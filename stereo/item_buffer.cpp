@@ -75,13 +75,14 @@ constexpr int32_t kNowhere = -(1 << 29);
 // and (with Links) the link and `same` of the pair (i - 1, i), from the shift step alone:
 // the old x step of consecutive source pixels is exactly 1. One pixel, for the scalar
 // head and tail of pass 1.
-template <bool Links>
+template <bool Links, bool AllScattered>
 inline void landPixel(ItemBuffer& it, const float* dPx, const float* key, int i, float k,
                       float origin, float hi) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const float s = k * dPx[i];
   const float x = float(i) + origin + s;
-  const int32_t bin = floorToInt(std::min(std::max(x, -2.f), hi)) + 1 + (key[i] < kInf ? 0 : kNowhere);
+  const int32_t bin = floorToInt(std::min(std::max(x, -2.f), hi)) + 1 +
+                      (AllScattered || key[i] < kInf ? 0 : kNowhere);
   it.srcNewX[size_t(i)] = x;
   it.srcShift[size_t(i)] = s;
   it.srcBin[size_t(i)] = bin;
@@ -93,12 +94,13 @@ inline void landPixel(ItemBuffer& it, const float* dPx, const float* key, int i,
   }
 }
 
-// Pass 1 of the scatter: every pixel's landing (vectorized).
-template <bool Links>
+// Pass 1 of the scatter: every pixel's landing (vectorized). AllScattered: no key is +inf,
+// the never-scattered test is left out.
+template <bool Links, bool AllScattered>
 void landRow(ItemBuffer& items, const float* dPx, const float* key, int srcWidth, float k,
              float origin, float hi) {
   int i = 0;
-  for (; i < std::min(srcWidth, 4); ++i) landPixel<Links>(items, dPx, key, i, k, origin, hi);
+  for (; i < std::min(srcWidth, 4); ++i) landPixel<Links, AllScattered>(items, dPx, key, i, k, origin, hi);
 #if defined(__SSE2__)
   if (i == 4) {  // the first group in scalar: it has no previous pixel
     const __m128 kv = _mm_set1_ps(k), four = _mm_set1_ps(4.f);
@@ -123,9 +125,11 @@ void landRow(ItemBuffer& items, const float* dPx, const float* key, int srcWidth
       const __m128 xc = _mm_min_ps(_mm_max_ps(x, loV), hiV);  // std::min(std::max(x, -2), hi)
       const __m128i tr = _mm_cvttps_epi32(xc);
       const __m128i up = _mm_castps_si128(_mm_cmpgt_ps(_mm_cvtepi32_ps(tr), xc));  // -1 there
-      const __m128i never = _mm_castps_si128(_mm_cmpnlt_ps(_mm_loadu_ps(key + i), inf));
-      const __m128i bin = _mm_add_epi32(_mm_add_epi32(_mm_add_epi32(tr, oneI), up),
-                                        _mm_and_si128(never, nowhere));
+      __m128i bin = _mm_add_epi32(_mm_add_epi32(tr, oneI), up);
+      if constexpr (!AllScattered) {
+        const __m128i never = _mm_castps_si128(_mm_cmpnlt_ps(_mm_loadu_ps(key + i), inf));
+        bin = _mm_add_epi32(bin, _mm_and_si128(never, nowhere));
+      }
       _mm_storeu_ps(srcNewX + i, x);
       _mm_storeu_ps(srcShift + i, s);
       _mm_storeu_si128(reinterpret_cast<__m128i*>(srcBin + i), bin);
@@ -144,7 +148,7 @@ void landRow(ItemBuffer& items, const float* dPx, const float* key, int srcWidth
     }
   }
 #endif
-  for (; i < srcWidth; ++i) landPixel<Links>(items, dPx, key, i, k, origin, hi);
+  for (; i < srcWidth; ++i) landPixel<Links, AllScattered>(items, dPx, key, i, k, origin, hi);
 }
 
 // The first run start after i. Run continuations are bits, four pixels to a byte (bits 0-3
@@ -194,7 +198,7 @@ void clearItems(ItemBuffer& items, int outWidth) {
 }
 
 void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int srcWidth,
-                  int marginPx, float k, bool reuseSourceLinks) {
+                  int marginPx, float k, bool reuseSourceLinks, bool keysFinite) {
   const int bins = items.width + 2;
   const float hi = float(items.width) + 2.f;
   const float origin = 0.5f - float(marginPx);
@@ -210,13 +214,20 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
   items.runStart.assign(n / 4 + 1 + 8, 0);
   sizeItems(items, items.width);  // every bin gets an item or +inf below
   assert(!reuseSourceLinks || items.srcLink.size() == n + 1);
-  if (reuseSourceLinks) {
-    landRow<false>(items, dPx, key, srcWidth, k, origin, hi);
-  } else {
+  assert(!keysFinite || std::all_of(key, key + n, [](float v) {
+           return v < std::numeric_limits<float>::infinity();
+         }));
+  if (!reuseSourceLinks) {
     items.srcLink.resize(n + 1);
     items.srcSame.resize(n + 1);
-    landRow<true>(items, dPx, key, srcWidth, k, origin, hi);
   }
+  auto land = [&]<bool Links, bool AllScattered>() {
+    landRow<Links, AllScattered>(items, dPx, key, srcWidth, k, origin, hi);
+  };
+  if (reuseSourceLinks)
+    keysFinite ? land.operator()<false, true>() : land.operator()<false, false>();
+  else
+    keysFinite ? land.operator()<true, true>() : land.operator()<true, false>();
   items.runStart[n / 4] &= uint8_t(~(1u << (n % 4)));  // the sentinel start at n
   if (srcWidth > 0) items.srcLink[0] = items.srcSame[0] = 0.f;  // pair (-1, 0): never used
   // Pass 2 (serial): the depth test, run by run. Bins above every bin written so far are

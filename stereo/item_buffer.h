@@ -70,7 +70,9 @@ void clearItems(ItemBuffer& items, int outWidth);
 // depth test decided get the full test. reuseSourceLinks: this buffer's previous call
 // scattered the same row with -k (the other eye of a symmetric pair), whose source links
 // are these (|k * step of dPx| is the same): they are kept, not computed again.
+// keysFinite: the caller promises that no key is +inf (keysAlwaysFinite of the depth kind);
+// the same result, without the per-pixel never-scattered test.
 void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int srcWidth,
-                  int marginPx, float k, bool reuseSourceLinks = false);
+                  int marginPx, float k, bool reuseSourceLinks = false, bool keysFinite = false);
 
 }  // namespace s3d

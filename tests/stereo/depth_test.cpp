@@ -144,6 +144,30 @@ TEST(DepthDecode, DenormalAndHugeDepthsStayFiniteAndOrdered) {
   EXPECT_LE(r.key[1], r.key[2]);
 }
 
+// The scatter skips its never-scattered test for the kinds keysAlwaysFinite names: every
+// such kind must keep every key finite, on invalid and extreme values, with and without flags.
+TEST(DepthDecode, MetricKindsNeverGiveAnInfiniteKey) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::vector<float> values = {std::nanf(""), 0.f, -0.f, -3.f, inf, -inf, 1e-40f, 1e-30f, 0.5f,
+                                     1.f, 1e30f, std::numeric_limits<float>::max(), 1234.f, 2.f, 7.f};
+  for (const DepthKind kind : {DepthKind::Z, DepthKind::Distance, DepthKind::ZBuffer,
+                               DepthKind::Inverse, DepthKind::Disparity}) {
+    DepthEncoding enc;
+    enc.kind = kind;
+    enc.invalidValue = 1234.0;
+    const int n = int(values.size());
+    std::vector<float> d(n), key(n), z(n);
+    std::vector<uint8_t> flags(n);
+    for (const bool withFlags : {false, true}) {
+      decodeDepthRow({d.data(), key.data(), z.data(), withFlags ? flags.data() : nullptr},
+                     values.data(), n, 0, n, 1, enc, testRig());
+      bool allFinite = true;
+      for (int i = 0; i < n; ++i) allFinite = allFinite && key[size_t(i)] < inf;
+      EXPECT_EQ(allFinite, keysAlwaysFinite(kind)) << int(kind) << " flags " << withFlags;
+    }
+  }
+}
+
 // Without flags the common kinds take other loops (vectorized by hand): bit-identical
 // output to the flagged decode, on every stiff value, with and without clamps and sentinel.
 TEST(DepthDecode, WithoutFlagsIsBitIdenticalToWithFlags) {

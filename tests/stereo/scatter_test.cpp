@@ -52,6 +52,25 @@ TEST(Scatter, WritesTheLinksThatLinkItemsComputesAndEmptiesStaleBins) {
         ASSERT_EQ(reused.oldX[b], it.oldX[b]);
         ASSERT_EQ(reused.shift[b], it.shift[b]);
       }
+      // A row without never-scattered pixels: the scatter told so skips the test, same result.
+      std::vector<float> finiteKey = key;
+      for (size_t q = 0; q < finiteKey.size(); ++q)
+        if (!(finiteKey[q] < kInf)) finiteKey[q] = -0.f;
+      ItemBuffer plain, told;
+      sizeItems(plain, outW);
+      sizeItems(told, outW);
+      scatterItems(plain, d.data(), finiteKey.data(), srcW, margin, k);
+      scatterItems(told, d.data(), finiteKey.data(), srcW, margin, k, false, true);
+      for (int j = 0; j < bins; ++j) {
+        const size_t b = size_t(j);
+        ASSERT_EQ(told.key[b], plain.key[b]) << "trial " << trial << " bin " << j;
+        ASSERT_EQ(told.link[b], plain.link[b]) << "trial " << trial << " bin " << j;
+        ASSERT_EQ(told.same[b], plain.same[b]) << "trial " << trial << " bin " << j;
+        if (!(plain.key[b] < kInf)) continue;
+        ASSERT_EQ(told.newX[b], plain.newX[b]);
+        ASSERT_EQ(told.oldX[b], plain.oldX[b]);
+        ASSERT_EQ(told.shift[b], plain.shift[b]);
+      }
       resolveHoles(reused, HoleFill::Stretch);  // leaves fill classes behind for the next row
       // The other eye of a symmetric pair first, then this one reusing its source links.
       ItemBuffer pair;
