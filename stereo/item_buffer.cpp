@@ -180,10 +180,10 @@ inline int nextRunStart(const uint8_t* continues, int i) {
 void sizeItems(ItemBuffer& items, int outWidth) {
   const size_t bins = size_t(outWidth) + 2;
   items.width = outWidth;
-  items.newX.resize(bins);
-  items.oldX.resize(bins);
+  items.newX.resize(bins + kRasterPadding);
+  items.oldX.resize(bins + kRasterPadding);
   items.shift.resize(bins);
-  items.key.resize(bins);
+  items.key.resize(bins + kRasterPadding);
   items.cls.resize(bins);
   // scatterItems or linkItems writes every link and the padding.
   items.link.resize(bins + kLinkPadding);
@@ -193,7 +193,7 @@ void sizeItems(ItemBuffer& items, int outWidth) {
 void clearItems(ItemBuffer& items, int outWidth) {
   sizeItems(items, outWidth);
   const size_t bins = size_t(outWidth) + 2;
-  items.key.assign(bins, std::numeric_limits<float>::infinity());
+  items.key.assign(bins + kRasterPadding, std::numeric_limits<float>::infinity());
   items.cls.assign(bins, uint8_t(PixelClass::Source));
 }
 

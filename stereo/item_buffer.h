@@ -26,9 +26,13 @@ inline int floorToInt(float v) {
 // Zeros after the last bin's link and `same` (itself 0): scans read 16 flags at a time.
 inline constexpr int kLinkPadding = 16;
 
+// Stale entries after the last bin of newX, oldX and key: the raster computes whole groups
+// of four pixels past the end of a range and discards the extra ones.
+inline constexpr int kRasterPadding = 4;
+
 struct ItemBuffer {
   int width = 0;  // output width W; the buffer has W + 2 bins
-  std::vector<float> newX, oldX, key, shift;
+  std::vector<float> newX, oldX, key, shift;  // newX, oldX, key: kRasterPadding more
   std::vector<uint8_t> cls;
   // 1 where bins j and j + 1 hold connected items (the raster interpolates only across
   // links), else 0; float: the raster's selects vectorize. kLinkPadding zeros follow.
@@ -53,7 +57,7 @@ inline PixelClass binClass(const ItemBuffer& items, int j) {
                                                                          : PixelClass::Empty;
 }
 
-// Resizes to W + 2 bins (and the links to W + 2 + kLinkPadding), leaving contents stale.
+// Resizes to W + 2 bins (plus kRasterPadding and kLinkPadding), leaving contents stale.
 void sizeItems(ItemBuffer& items, int outWidth);
 
 // Resizes to W + 2 bins and empties every bin (key = +inf, class Source). Links and `same`

@@ -463,17 +463,24 @@ void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuff
                      const float* src, const float* depthSrc, int channels, int srcWidth,
                      int marginPx, Filter filter, bool diagnostics) {
   const int w = it.width;
-  row.srcX.resize(size_t(w));
-  row.tap0.resize(size_t(w));
-  row.tap1.resize(size_t(w));
-  row.weight.resize(size_t(w));
-  row.nearest.resize(size_t(w));
+  // Positions and taps go in whole groups of four (no scalar tails): up to three pixels
+  // past a range, into these padded arrays, from the item buffer's padding at the end.
+  const size_t padded = size_t(w) + 3;
+  row.srcX.resize(padded);
+  row.tap0.resize(padded);
+  row.tap1.resize(padded);
+  row.weight.resize(padded);
+  row.nearest.resize(padded);
   const bool stream = channels == 4 && reinterpret_cast<uintptr_t>(dst) % 16 == 0;
   int empties = 0;
+  const float* key = it.key.data() + 1;
   auto general = [&](int x0, int x1) {
     if (x0 >= x1) return;
-    empties += positionsRange(row.srcX.data(), it, x0, x1);
-    tapsRange(row, srcWidth, channels, size_t(x0), size_t(x1));
+    const int xe = x0 + ((x1 - x0 + 3) & ~3);
+    // The extra pixels' positions are overwritten (chain diagnostics) or unused.
+    empties += positionsRange(row.srcX.data(), it, x0, xe);
+    for (int x = x1; x < xe; ++x) empties -= !(key[x] < kEmptyKey);
+    tapsRange(row, srcWidth, channels, size_t(x0), size_t(xe));
     sampleRange(dst, depthDst, src, depthSrc, channels, srcWidth, row, filter, size_t(x0),
                 size_t(x1), stream);
   };

@@ -54,7 +54,9 @@ void sampleRow(float* dst, float* depthDst, const float* src, const float* depth
 // the taps follow from it directly (a constant weight between consecutive source pixels).
 // dst, depthDst: one output row (items.width pixels); src, depthSrc: the source row of
 // srcWidth pixels, as in sampleRow. `row` is scratch, left as rasterPositions and
-// computeTaps leave it (srcX of chain pixels only with diagnostics).
+// computeTaps leave it in its first items.width entries (srcX of chain pixels only with
+// diagnostics); its per-pixel arrays hold 3 more (whole groups of four), so its size is
+// not the row's width.
 void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuffer& items,
                      const float* src, const float* depthSrc, int channels, int srcWidth,
                      int marginPx, Filter filter, bool diagnostics);
