@@ -10,11 +10,19 @@ endif()
 
 option(S3D_NATIVE "Tune for this machine's CPU (-march=native); off keeps binaries portable across a farm" OFF)
 option(S3D_BUILD_TESTS "Build the tests and benchmarks" ON)
+option(S3D_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test-sanitizers.sh)" OFF)
 
 # OpenCV 4.6 headers mix enum types, which C++20 flags as deprecated: not our code.
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-deprecated-enum-enum-conversion)
 if(S3D_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(S3D_SANITIZE)
+  # Every target, tests and s3d included; UB aborts (no recover) so a finding fails its test.
+  set(s3d_sanitize_flags -fsanitize=address,undefined -fno-omit-frame-pointer
+      -fno-sanitize-recover=undefined)
+  add_compile_options(${s3d_sanitize_flags})
+  add_link_options(${s3d_sanitize_flags})
 endif()
 
 find_package(TBB REQUIRED)
