@@ -54,8 +54,10 @@ RunResult runS3d(const std::string& args) {
 std::vector<std::string> filesBelow(const fs::path& dir) {
   std::vector<std::string> files;
   if (!fs::exists(dir)) return files;
+  // lexically_relative, not fs::relative: the latter resolves the path on disk, and a running
+  // s3d may rename its temporary away in between (ResumeAfterKill polls a live output folder).
   for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) files.push_back(fs::relative(e.path(), dir).string());
+    if (e.is_regular_file()) files.push_back(e.path().lexically_relative(dir).string());
   std::sort(files.begin(), files.end());
   return files;
 }
