@@ -64,8 +64,9 @@ std::vector<std::string> filesBelow(const fs::path& dir) {
 
 void CliTest::SetUp() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  // The pid keeps two test runs on one machine (two build folders) out of each other's files.
   dir_ = fs::temp_directory_path() / "s3d_cli_tests" /
-         (std::string(info->test_suite_name()) + "." + info->name());
+         (std::string(info->test_suite_name()) + "." + info->name() + "." + std::to_string(::getpid()));
   fs::remove_all(dir_);
   fs::create_directories(dir_);
 }
