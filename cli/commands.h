@@ -19,5 +19,6 @@ Command addInspectCommand(CLI::App& root);  // inspect.cpp
 Command addSampleCommand(CLI::App& root);   // sample.cpp
 Command addRenderCommand(CLI::App& root);   // render.cpp
 Command addCompareCommand(CLI::App& root);  // compare.cpp
+Command addReportCommand(CLI::App& root);   // report/report.cpp
 
 }  // namespace s3d::cli

@@ -15,6 +15,7 @@
 #include "cli/commands.h"
 #include "cli/compare_input.h"
 #include "cli/diagnostics_output.h"
+#include "cli/error_classes.h"
 #include "cli/stats_json.h"
 #include "cli/stereo_options.h"
 #include "io/sequence.h"
@@ -40,42 +41,14 @@ struct CompareOptions {
   std::optional<double> heatmapRange;
 };
 
-// The rows of the table, in order; which exist depends on the inputs (see rowMasks).
-enum class Row { All, Visible, Rounding, Disocclusion, ScreenEdge };
-constexpr const char* kRowKeys[] = {"all", "visible", "rounding", "disocclusion", "screen_edge"};
-constexpr int kRowCount = 5;
-
 struct FrameResult {
   int frame = 0;
   std::string synthPath, truthPath;
-  std::vector<std::pair<Row, ErrorMetrics>> rows;
+  std::vector<std::pair<ErrorClass, ErrorMetrics>> rows;
 };
 
 std::string expand(const std::string& pattern, int frame, const CompareOptions& o) {
   return expandPattern(pattern, frame, o.view);
-}
-
-cv::Mat classMask(const cv::Mat& classes, PixelClass c) {
-  cv::Mat m;
-  cv::compare(classes, static_cast<int>(c), m, cv::CMP_EQ);
-  return m;
-}
-
-// The selections of this frame: all pixels; visible (the source class, the --mask, or both
-// at once); each hole class (with classes only).
-std::vector<std::pair<Row, cv::Mat>> rowMasks(const cv::Mat& classes, const cv::Mat& visibleMask) {
-  std::vector<std::pair<Row, cv::Mat>> rows = {{Row::All, cv::Mat()}};
-  if (!classes.empty() || !visibleMask.empty()) {
-    cv::Mat visible = classes.empty() ? visibleMask : classMask(classes, PixelClass::Source);
-    if (!classes.empty() && !visibleMask.empty()) cv::bitwise_and(visible, visibleMask, visible);
-    rows.emplace_back(Row::Visible, visible);
-  }
-  if (!classes.empty()) {
-    rows.emplace_back(Row::Rounding, classMask(classes, PixelClass::Rounding));
-    rows.emplace_back(Row::Disocclusion, classMask(classes, PixelClass::Disocclusion));
-    rows.emplace_back(Row::ScreenEdge, classMask(classes, PixelClass::ScreenEdge));
-  }
-  return rows;
 }
 
 nlohmann::json metricsJson(const ErrorMetrics& m) {
@@ -91,25 +64,25 @@ nlohmann::json metricsJson(const ErrorMetrics& m) {
   return j;
 }
 
-void printTable(const std::vector<std::pair<Row, ErrorMetrics>>& rows) {
+void printTable(const std::vector<std::pair<ErrorClass, ErrorMetrics>>& rows) {
   std::printf("  %-13s %10s %9s %8s %10s %10s\n", "class", "pixels", "psnr_db", "ssim", "mae", "max_abs");
   for (const auto& [row, m] : rows) {
     if (m.pixels == 0) {
-      std::printf("  %-13s %10lld  no pixels\n", kRowKeys[static_cast<int>(row)], 0LL);
+      std::printf("  %-13s %10lld  no pixels\n", kErrorClassKeys[static_cast<int>(row)], 0LL);
       continue;
     }
-    std::printf("  %-13s %10lld %9.3f %8.5f %10.6f %10.6f\n", kRowKeys[static_cast<int>(row)],
+    std::printf("  %-13s %10lld %9.3f %8.5f %10.6f %10.6f\n", kErrorClassKeys[static_cast<int>(row)],
                 static_cast<long long>(m.pixels), m.psnrDb, m.ssim, m.mae, m.maxAbs);
   }
 }
 
 // Per row over the frames that have pixels in it: mean PSNR, SSIM and MAE, the largest max
 // error, the total pixel count.
-std::vector<std::pair<Row, ErrorMetrics>> meanRows(const std::vector<FrameResult>& results,
+std::vector<std::pair<ErrorClass, ErrorMetrics>> meanRows(const std::vector<FrameResult>& results,
                                                    std::vector<int>& framesPerRow) {
-  std::vector<std::pair<Row, ErrorMetrics>> out;
-  framesPerRow.assign(kRowCount, 0);
-  for (int r = 0; r < kRowCount; ++r) {
+  std::vector<std::pair<ErrorClass, ErrorMetrics>> out;
+  framesPerRow.assign(kErrorClassCount, 0);
+  for (int r = 0; r < kErrorClassCount; ++r) {
     ErrorMetrics sum;
     bool present = false;
     int n = 0;
@@ -132,7 +105,7 @@ std::vector<std::pair<Row, ErrorMetrics>> meanRows(const std::vector<FrameResult
       sum.mae /= n;
     }
     framesPerRow[r] = n;
-    out.emplace_back(static_cast<Row>(r), sum);
+    out.emplace_back(static_cast<ErrorClass>(r), sum);
   }
   return out;
 }
@@ -191,10 +164,10 @@ int runCompare(const CompareOptions& o) {
 
     const ErrorMaps maps = errorMaps(a, b, peak);
     nlohmann::json fj = {{"frame", frame}, {"synth", res.synthPath}, {"truth", res.truthPath}};
-    for (const auto& [row, mask] : rowMasks(classes, visible)) {
+    for (const auto& [row, mask] : errorClassMasks(classes, visible)) {
       const ErrorMetrics m = summarizeErrors(maps, mask);
       res.rows.emplace_back(row, m);
-      fj[kRowKeys[static_cast<int>(row)]] = metricsJson(m);
+      fj[kErrorClassKeys[static_cast<int>(row)]] = metricsJson(m);
     }
     framesJson.push_back(fj);
 
@@ -230,7 +203,7 @@ int runCompare(const CompareOptions& o) {
     for (const auto& [row, m] : mean) {
       nlohmann::json j = metricsJson(m);
       j["frames"] = framesPerRow[static_cast<int>(row)];
-      meanJson[kRowKeys[static_cast<int>(row)]] = j;
+      meanJson[kErrorClassKeys[static_cast<int>(row)]] = j;
     }
     nlohmann::json scaleJson = {{"kind", o.linear ? "linear" : "display"}};
     if (o.linear) scaleJson["peak"] = o.peak;

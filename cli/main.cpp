@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
       s3d::cli::addSampleCommand(app),
       s3d::cli::addRenderCommand(app),
       s3d::cli::addCompareCommand(app),
+      s3d::cli::addReportCommand(app),
   };
   try {
     app.parse(argc, argv);

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/clip_frames.h"
 #include "cli/commands.h"
 #include "cli/render_output.h"
 #include "cli/stereo_options.h"
@@ -33,28 +34,10 @@ struct RenderOptions {
   std::optional<int> threads;
 };
 
-std::vector<int> framesToRender(const RenderOptions& o, const Scene& scene) {
-  std::vector<int> frames;
-  if (o.framesText.empty()) {
-    for (int f = scene.frames.first; f <= scene.frames.last; ++f) frames.push_back(f);
-    return frames;
-  }
-  frames = parseFrames(o.framesText);
-  for (int f : frames)
-    if (f < scene.frames.first || f > scene.frames.last)
-      throw OptionError("--frames " + o.framesText + ": frame " + std::to_string(f) + " is outside the clip " +
-                        o.clip + " (frames " + std::to_string(scene.frames.first) + "-" +
-                        std::to_string(scene.frames.last) + ")");
-  return frames;
-}
-
 int runRender(const RenderOptions& o) {
-  std::unique_ptr<tbb::global_control> threadLimit;
-  if (o.threads)
-    threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                        static_cast<size_t>(*o.threads));
+  const auto threadLimit = limitThreads(o.threads);
   const Scene scene = loadClip(o.clip);
-  const std::vector<int> frames = framesToRender(o, scene);
+  const std::vector<int> frames = clipFrames(o.framesText, scene, o.clip);
   const SceneMeshes meshes = buildMeshes(scene);
   const std::filesystem::path dir(o.outputDir);
 
@@ -89,16 +72,7 @@ Command addRenderCommand(CLI::App& root) {
   CLI::App* app = root.add_subcommand("render", "Render a clip: center view, optionally the true eyes and the synthesized eyes");
   app->add_option("clip", o->clip, "Clip file (JSON), e.g. clips/track.json")->required()->check(CLI::ExistingFile);
   app->add_option("-o,--output", o->outputDir, "Output folder")->required();
-  app->add_option("--frames", o->framesText, "Frames A-B, A-BxS, comma lists (default: the clip's)")
-      ->check(parsedCheck(
-          [](const std::string& t) {
-            if (parseFrames(t).empty()) throw std::invalid_argument("'" + t + "' holds no frame");
-          },
-          "FRAMES"));
-  app->add_option("--width", f.width, "Output width, px (default: the clip's)")->check(CLI::Range(1, 16384));
-  app->add_option("--height", f.height, "Output height, px (default: the clip's)")->check(CLI::Range(1, 16384));
-  app->add_option("--overscan", f.overscanPx, "Render the center view wider by PX on each side")
-      ->check(CLI::Range(0, 4096));
+  addClipFrameOptions(*app, o->framesText, f);
   app->add_flag("--truth", f.truth, "Also render the true left and right eyes");
   app->add_flag("--stereo", o->stereo, "Also synthesize both eyes from the center view (DIR/synth/)");
   std::vector<std::pair<std::string, HdrFormat>> formats;

@@ -76,13 +76,7 @@ nlohmann::json frameStatsJson(const ConvertedFrame& f) {
 }
 
 void writeJsonFile(const std::string& path, const nlohmann::json& json, int frame) {
-  writeAtomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << json.dump(2) << '\n';
-    out.close();
-    if (!out)
-      throw IoError(path + " (frame " + std::to_string(frame) + "): cannot write the JSON file");
-  });
+  writeTextFile(path, json.dump(2) + "\n", " (frame " + std::to_string(frame) + ")");
 }
 
 }  // namespace s3d::cli

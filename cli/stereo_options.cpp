@@ -375,10 +375,12 @@ FrameRig resolveFrameRig(const StereoOptions& o, int sourceWidth, double depthCo
   return fr;
 }
 
-std::unique_ptr<tbb::global_control> limitThreads(const StereoOptions& o) {
-  if (!o.threads) return nullptr;
+std::unique_ptr<tbb::global_control> limitThreads(std::optional<int> threads) {
+  if (!threads) return nullptr;
   return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                               static_cast<size_t>(*o.threads));
+                                               static_cast<size_t>(*threads));
 }
+
+std::unique_ptr<tbb::global_control> limitThreads(const StereoOptions& o) { return limitThreads(o.threads); }
 
 }  // namespace s3d::cli

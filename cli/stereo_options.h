@@ -165,7 +165,9 @@ FrameRig resolveFrameRig(const StereoOptions& opts, int sourceWidth, double dept
                          const std::vector<std::pair<std::string, std::string>>& attributes,
                          const std::string& file, int frame);
 
-// Limits oneTBB to --threads for the lifetime of the returned object (null: all cores).
+// Limits oneTBB to `threads` (or --threads) for the lifetime of the returned object (null:
+// all cores).
+std::unique_ptr<tbb::global_control> limitThreads(std::optional<int> threads);
 std::unique_ptr<tbb::global_control> limitThreads(const StereoOptions& opts);
 
 }  // namespace s3d::cli

@@ -9,6 +9,9 @@
 
 #include <atomic>
 #include <filesystem>
+#include <fstream>
+
+#include "io/io_error.h"
 
 namespace s3d {
 namespace {
@@ -40,6 +43,15 @@ void writeAtomically(const std::string& path,
     fs::remove(tmp, ignored);
     throw;
   }
+}
+
+void writeTextFile(const std::string& path, const std::string& text, const std::string& context) {
+  writeAtomically(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) throw IoError(path + context + ": cannot write the file");
+  });
 }
 
 }  // namespace s3d

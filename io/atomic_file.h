@@ -12,4 +12,8 @@ namespace s3d {
 // it to `path`. If write throws, the temporary file is removed and the exception propagates.
 void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write);
 
+// Writes `text` to `path` atomically. Throws IoError "<path><context>: cannot write the file"
+// (context e.g. " (frame 12)", may be empty).
+void writeTextFile(const std::string& path, const std::string& text, const std::string& context = "");
+
 }  // namespace s3d

@@ -1,0 +1,41 @@
+#pragma once
+// The measurements of `s3d report`: per setting of the sweep, the time per frame and the
+// error of the synthesized eyes against the true two-eye renders, per pixel class.
+
+#include <array>
+#include <functional>
+#include <vector>
+
+#include "cli/error_classes.h"
+#include "cli/report/sweep.h"
+#include "render/frame/render_frame.h"
+#include "render/scene/frame_scene.h"
+#include "stereo/image_metrics.h"
+
+namespace s3d::cli {
+
+struct SettingResult {
+  SweepSetting setting;
+  double renderMs = 0;   // median over the frames: the center view (raster, shade, store)
+  double convertMs = 0;  // median over the frames: both eyes from it (and the inpainting)
+  double totalMs() const { return renderMs + convertMs; }
+  // Pooled over the frames and both eyes (MSE, SSIM and MAE weighted by pixel count, the
+  // largest max error); pixels == 0 where a class never occurred. Display-referred: both
+  // views Reinhard-tone-mapped at the reference render's exposure, sRGB-encoded (what
+  // `s3d compare` measures on the files `s3d render --truth` and `convert` write).
+  std::array<ErrorMetrics, kErrorClassCount> errors{};
+  bool onFront = false;  // set by the caller
+};
+
+// Renders each frame of `frames` (in order, each render configuration with its own exposure
+// history) and measures every setting on it. The reference, the truth the eyes are measured
+// against, is the default setting's render: its true eyes, half-quantized as the EXR files
+// hold them, and its exposure; the pixel classes come from a stretch-filled conversion of
+// the same rig. `progress(done, total)` is called after each frame. Renders run as the
+// setting's threads say; the conversions' times are wall times of reproject() (plus
+// inpainting), without diagnostics.
+std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& meshes, const std::vector<int>& frames,
+                                        const FrameSettings& base, const std::vector<SweepSetting>& settings,
+                                        const std::function<void(int, int)>& progress = {});
+
+}  // namespace s3d::cli

@@ -1,0 +1,113 @@
+// s3d report: error against run time. Renders a clip with its true eyes and sweeps the
+// settings (raster filter, hole fill including OpenCV inpainting, clamps, the center view's
+// HDR format, threads) one axis at a time; per setting the time per frame and the error of
+// the synthesized eyes per pixel class. Writes DIR/report.md, DIR/report.csv and
+// DIR/report.png (error against time, the Pareto front marked, the default ringed).
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli/clip_frames.h"
+#include "cli/commands.h"
+#include "cli/report/measure.h"
+#include "cli/report/pareto.h"
+#include "cli/report/plot.h"
+#include "cli/report/table.h"
+#include "cli/stereo_options.h"
+#include "io/atomic_file.h"
+#include "io/image_io.h"
+#include "io/sequence.h"
+#include "render/scene/clip_parser.h"
+
+namespace s3d::cli {
+namespace {
+
+struct ReportOptions {
+  std::string clip;
+  std::string outputDir;
+  std::string framesText;
+  FrameSettings frame;
+  std::vector<std::string> axes = sweepAxes();
+  double tieTimePercent = 5;
+  double tiePsnrDb = 0.05;
+  bool quiet = false;
+};
+
+int runReport(const ReportOptions& o) {
+  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+  const std::vector<SweepSetting> settings = sweepSettings(o.axes, cores);
+  const Scene scene = loadClip(o.clip);
+  const std::vector<int> frames = clipFrames(o.framesText, scene, o.clip);
+  const SceneMeshes meshes = buildMeshes(scene);
+  if (!o.quiet)
+    std::printf("report: %zu settings over %zu frames of %s\n", settings.size(), frames.size(), o.clip.c_str());
+
+  std::vector<SettingResult> results =
+      measureSweep(scene, meshes, frames, o.frame, settings, [&](int done, int total) {
+        if (o.quiet) return;
+        std::printf("\r  frame %d of %d", done, total);
+        std::fflush(stdout);
+      });
+  if (!o.quiet) std::printf("\n");
+
+  std::vector<double> times, psnr;
+  for (const SettingResult& r : results) {
+    times.push_back(r.totalMs());
+    psnr.push_back(r.errors[static_cast<int>(ErrorClass::All)].psnrDb);
+  }
+  const std::vector<bool> front = paretoFront(times, psnr, {o.tieTimePercent / 100, o.tiePsnrDb});
+  std::vector<PlotPoint> points;
+  for (size_t i = 0; i < results.size(); ++i) {
+    results[i].onFront = front[i];
+    points.push_back({settingLabel(results[i].setting), times[i], psnr[i], front[i], i == 0});
+  }
+
+  const std::filesystem::path dir(o.outputDir);
+  const std::string md = markdownTable(results);
+  writeTextFile((dir / "report.md").string(), md);
+  writeTextFile((dir / "report.csv").string(), csvTable(results));
+  ImageToWrite plot;
+  const std::string title = std::filesystem::path(o.clip).filename().string() + ", " + std::to_string(frames.size()) +
+                            " frame" + (frames.size() == 1 ? "" : "s") + ": error against run time";
+  plot.pixels = errorTimePlot(points, title, "time per frame, ms (center view + both eyes)",
+                              "PSNR of both eyes vs the true renders, dB (display)");
+  plot.transfer = Transfer::SRGB;
+  writeImage((dir / "report.png").string(), plot, frames.back(), PixelType::UInt8);
+
+  std::printf("%s", md.c_str());
+  std::printf("the default setting is %s the Pareto front (ties: times within %g%%, PSNR within %g dB)\n",
+              front[0] ? "on" : "NOT on", o.tieTimePercent, o.tiePsnrDb);
+  std::printf("wrote %s, %s, %s\n", (dir / "report.md").c_str(), (dir / "report.csv").c_str(),
+              (dir / "report.png").c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command addReportCommand(CLI::App& root) {
+  auto o = std::make_shared<ReportOptions>();
+  FrameSettings& f = o->frame;
+  CLI::App* app = root.add_subcommand(
+      "report",
+      "Error against run time: render a clip with its true eyes, sweep the settings one axis at a time, "
+      "write a table (Markdown, CSV) and a plot with the Pareto front");
+  app->add_option("clip", o->clip, "Clip file (JSON), e.g. clips/track.json")->required()->check(CLI::ExistingFile);
+  app->add_option("-o,--output", o->outputDir, "Output folder (report.md, report.csv, report.png)")->required();
+  addClipFrameOptions(*app, o->framesText, f);
+  std::string axesHelp = "Axes to sweep, comma-separated (default all:";
+  for (const std::string& a : sweepAxes()) axesHelp += " " + a;
+  app->add_option("--axes", o->axes, axesHelp + ")")->delimiter(',')->check(CLI::IsMember(sweepAxes()));
+  app->add_option("--tie-time-percent", o->tieTimePercent,
+                  "Times within this many percent tie on the Pareto front (default 5: run-to-run noise)")
+      ->check(CLI::Range(0.0, 100.0));
+  app->add_option("--tie-psnr-db", o->tiePsnrDb, "PSNRs within this many dB tie on the Pareto front (default 0.05)")
+      ->check(CLI::Range(0.0, 100.0));
+  app->add_flag("-q,--quiet", o->quiet, "No progress line");
+  return {app, [o] { return runReport(*o); }};
+}
+
+}  // namespace s3d::cli

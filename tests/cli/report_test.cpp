@@ -1,0 +1,235 @@
+// s3d report: the sweep, the Pareto front, the inpainting fill, the plot, and the command end
+// to end (its files, the front it marks, bad input).
+#include <fstream>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "cli/report/inpaint_holes.h"
+#include "cli/report/measure.h"
+#include "cli/report/pareto.h"
+#include "cli/report/plot.h"
+#include "cli/report/sweep.h"
+#include "cli/stereo_options.h"
+#include "cli_test_support.h"
+#include "diffuse_clip.h"
+#include "render/scene/clip_parser.h"
+
+namespace s3d::test {
+namespace {
+
+using cli::ErrorClass;
+using cli::SweepSetting;
+
+TEST(ParetoFront, KeepsExactlyThePointsNoOtherIsFasterAndBetterThan) {
+  //                        fast+bad  slow+good  dominated  equal to the first
+  const std::vector<double> t = {1.0, 5.0, 6.0, 1.0, 3.0};
+  const std::vector<double> q = {20.0, 40.0, 30.0, 20.0, 30.0};
+  EXPECT_EQ(cli::paretoFront(t, q), (std::vector<bool>{true, true, false, true, true}));
+  EXPECT_EQ(cli::paretoFront(std::vector<double>{2.0}, std::vector<double>{1.0}), std::vector<bool>{true});
+  // Same quality, slower: dominated; same time, worse: dominated.
+  EXPECT_EQ(cli::paretoFront(std::vector<double>{1, 2, 1}, std::vector<double>{5, 5, 4}),
+            (std::vector<bool>{true, false, false}));
+  EXPECT_THROW(cli::paretoFront(std::vector<double>{1}, std::vector<double>{}), std::invalid_argument);
+}
+
+TEST(ParetoFront, DifferencesWithinTheTiesDoNotDominate) {
+  const cli::ParetoTies ties{0.05, 0.05};
+  // 3% faster and 0.01 dB better: within the ties, both stay.
+  EXPECT_EQ(cli::paretoFront(std::vector<double>{100, 97}, std::vector<double>{40, 40.01}, ties),
+            (std::vector<bool>{true, true}));
+  // 10% faster at a tied quality: the slower one goes.
+  EXPECT_EQ(cli::paretoFront(std::vector<double>{100, 90}, std::vector<double>{40, 39.97}, ties),
+            (std::vector<bool>{false, true}));
+  // Tied time, 0.2 dB better: the worse one goes.
+  EXPECT_EQ(cli::paretoFront(std::vector<double>{100, 103}, std::vector<double>{40, 40.2}, ties),
+            (std::vector<bool>{false, true}));
+  // Without ties the 3% case is plain dominance.
+  EXPECT_EQ(cli::paretoFront(std::vector<double>{100, 97}, std::vector<double>{40, 40.01}),
+            (std::vector<bool>{false, true}));
+}
+
+TEST(SweepSettings, DefaultFirstThenOneAxisAtATime) {
+  const std::vector<SweepSetting> s = cli::sweepSettings({"fill", "filter"}, 2);
+  std::vector<std::string> labels;
+  for (const SweepSetting& x : s) labels.push_back(cli::settingLabel(x));
+  // Axes in sweep order, whatever order they were asked in.
+  EXPECT_EQ(labels, (std::vector<std::string>{"default", "filter=nearest", "filter=cubic", "fill=mirror", "fill=none",
+                                              "fill=inpaint"}));
+  EXPECT_EQ(s[0].reproject.fill, HoleFill::Stretch);
+  EXPECT_EQ(s[0].reproject.filter, Filter::Linear);
+  EXPECT_EQ(s[2].reproject.filter, Filter::Cubic);
+  EXPECT_EQ(s[2].reproject.fill, HoleFill::Stretch);  // the other axes stay at the default
+  EXPECT_TRUE(s[5].inpaint);
+  EXPECT_EQ(s[5].reproject.fill, HoleFill::None);
+}
+
+TEST(SweepSettings, ThreadsAxisSweepsFewerThanAllCoresAndFormatsSkipTheDefault) {
+  EXPECT_EQ(cli::sweepSettings({"threads"}, 1).size(), 1u);  // one core: nothing to sweep
+  EXPECT_EQ(cli::sweepSettings({"threads"}, 4).size(), 4u);  // default (all), 1, 2, 3
+  const std::vector<SweepSetting> f = cli::sweepSettings({"hdr_format"}, 2);
+  EXPECT_EQ(f.size(), allHdrFormats().size());
+  for (size_t i = 1; i < f.size(); ++i) EXPECT_NE(f[i].format, HdrFormat::Half16);
+  EXPECT_TRUE(cli::sameRender(f[0], cli::sweepSettings({"fill"}, 2)[2]));
+  EXPECT_FALSE(cli::sameRender(f[0], f[1]));
+}
+
+TEST(SweepSettings, UnknownAxisListsTheValidOnes) {
+  try {
+    cli::sweepSettings({"filter", "speed"}, 2);
+    FAIL();
+  } catch (const cli::OptionError& e) {
+    EXPECT_NE(std::string(e.what()).find("'speed'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("hdr_format"), std::string::npos) << e.what();
+  }
+}
+
+TEST(InpaintHoles, FillsEmptyPixelsFromTheirSurroundingsOnly) {
+  EyeResult eye;
+  eye.color = cv::Mat(20, 30, CV_32FC4, cv::Scalar(0.25, 0.5, 0.75, 1));
+  eye.pixelClass = cv::Mat(20, 30, CV_8U, cv::Scalar(int(PixelClass::Source)));
+  eye.color(cv::Rect(10, 5, 6, 8)).setTo(cv::Scalar::all(0));
+  eye.pixelClass(cv::Rect(10, 5, 6, 8)).setTo(int(PixelClass::Empty));
+  eye.color.at<cv::Vec4f>(0, 0) = {9, 9, 9, 9};  // a source pixel far away stays as it is
+  cli::inpaintHoles(eye);
+  for (int y = 5; y < 13; ++y)
+    for (int x = 10; x < 16; ++x) {
+      const cv::Vec4f p = eye.color.at<cv::Vec4f>(y, x);
+      EXPECT_NEAR(p[0], 0.25, 1e-3);
+      EXPECT_NEAR(p[2], 0.75, 1e-3);
+      EXPECT_NEAR(p[3], 1, 1e-3);
+    }
+  EXPECT_EQ(eye.color.at<cv::Vec4f>(0, 0), cv::Vec4f(9, 9, 9, 9));
+}
+
+TEST(InpaintHoles, NeedsThePixelClasses) {
+  EyeResult eye;
+  eye.color = cv::Mat(4, 4, CV_32FC4, cv::Scalar::all(0));
+  EXPECT_THROW(cli::inpaintHoles(eye), std::invalid_argument);
+}
+
+TEST(ErrorTimePlot, DrawsEveryPointAndRejectsBadTimes) {
+  std::vector<cli::PlotPoint> p = {{"default", 10, 40, true, true}, {"a", 100, 42, true, false}, {"b", 50, 30, false, false}};
+  const cv::Mat img = cli::errorTimePlot(p, "t", "x", "y", 800, 500);
+  EXPECT_EQ(img.size(), cv::Size(800, 500));
+  EXPECT_EQ(img.type(), CV_8UC3);
+  // The default's red ring is there.
+  cv::Mat red;
+  cv::inRange(img, cv::Scalar(200, 0, 0), cv::Scalar(255, 60, 60), red);
+  EXPECT_GT(cv::countNonZero(red), 20);
+  p[2].timeMs = 0;
+  EXPECT_THROW(cli::errorTimePlot(p, "t", "x", "y"), std::invalid_argument);
+  EXPECT_THROW(cli::errorTimePlot({}, "t", "x", "y"), std::invalid_argument);
+}
+
+class MeasureSweep : public ::testing::Test {
+ protected:
+  // wideRig: 6x the interaxial, so that the small frame opens disocclusions.
+  static std::vector<cli::SettingResult> run(const std::vector<std::string>& axes, int cores, bool wideRig = false) {
+    std::string clip = kDiffuseClip;
+    const std::string rig = "\"interaxial\": 0.1";
+    if (wideRig) clip.replace(clip.find(rig), rig.size(), "\"interaxial\": 0.6");
+    const Scene scene = parseClip(clip, "diffuse.json");
+    FrameSettings f;
+    f.width = 160;
+    f.height = 90;
+    f.overscanPx = 4;
+    return cli::measureSweep(scene, buildMeshes(scene), {0}, f, cli::sweepSettings(axes, cores));
+  }
+};
+
+TEST_F(MeasureSweep, ThreadsAndClampsThatNeverEngageLeaveTheErrorAlone) {
+  // The diffuse clip has no clamps: off is the default rig. Threads only change the time.
+  const auto r = run({"clamps", "threads"}, 3);
+  ASSERT_EQ(r.size(), 4u);
+  const auto& d = r[0].errors;
+  EXPECT_GT(d[int(ErrorClass::Visible)].psnrDb, 30);  // the synthesized eyes match the truth
+  EXPECT_GT(d[int(ErrorClass::All)].pixels, 0);
+  for (size_t i = 1; i < r.size(); ++i)
+    for (int c = 0; c < cli::kErrorClassCount; ++c) {
+      EXPECT_EQ(r[i].errors[c].psnrDb, d[c].psnrDb) << cli::settingLabel(r[i].setting) << " " << c;
+      EXPECT_EQ(r[i].errors[c].pixels, d[c].pixels);
+    }
+  for (const auto& x : r) {
+    EXPECT_GT(x.renderMs, 0);
+    EXPECT_GT(x.convertMs, 0);
+  }
+}
+
+TEST_F(MeasureSweep, EmptyHolesAreWorseThanFilledOnes) {
+  const auto r = run({"fill"}, 2, true);
+  ASSERT_EQ(r.size(), 4u);  // default (stretch), mirror, none, inpaint
+  const int dis = int(ErrorClass::Disocclusion);
+  ASSERT_GT(r[0].errors[dis].pixels, 0);
+  EXPECT_LT(r[2].errors[dis].psnrDb, r[0].errors[dis].psnrDb - 3);  // black holes
+  EXPECT_GT(r[3].errors[dis].psnrDb, r[2].errors[dis].psnrDb + 3);  // inpainted
+  // Fills differ in holes: the visible pixels barely change (only where the linear filter's
+  // footprint reaches into a hole next to them).
+  EXPECT_NEAR(r[1].errors[int(ErrorClass::Visible)].psnrDb, r[0].errors[int(ErrorClass::Visible)].psnrDb, 0.05);
+}
+
+class Report : public CliTest {
+ protected:
+  void SetUp() override {
+    CliTest::SetUp();
+    clip_ = dir_ / "clip.json";
+    fs::create_directories(dir_);
+    std::string clip = kDiffuseClip;
+    clip.replace(clip.find("\"last\": 0"), 9, "\"last\": 1");  // two frames
+    std::ofstream(clip_) << clip;
+  }
+  fs::path clip_;
+};
+
+std::vector<std::vector<std::string>> readCsv(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST_F(Report, WritesTableCsvAndPlotAndMarksTheFrontOfItsOwnFigures) {
+  const RunResult r = runS3d("report " + q(clip_) + " -o " + q(dir_ / "rep") +
+                             " --width 96 --height 54 --axes filter,fill,hdr_format --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(filesBelow(dir_ / "rep"), (std::vector<std::string>{"report.csv", "report.md", "report.png"}));
+  const auto csv = readCsv(dir_ / "rep" / "report.csv");
+  ASSERT_EQ(csv.size(), 1u + 1 + 2 + 3 + (allHdrFormats().size() - 1));
+  const auto& head = csv[0];
+  auto col = [&](const std::string& name) { return size_t(std::find(head.begin(), head.end(), name) - head.begin()); };
+  ASSERT_LT(col("all_psnr_db"), head.size());
+  ASSERT_EQ(csv[1][0], "default");
+  std::vector<double> t, q;
+  for (size_t i = 1; i < csv.size(); ++i) {
+    ASSERT_EQ(csv[i].size(), head.size()) << i;
+    t.push_back(std::stod(csv[i][col("total_ms")]));
+    q.push_back(std::stod(csv[i][col("all_psnr_db")]));
+  }
+  const std::vector<bool> front = cli::paretoFront(t, q, {0.05, 0.05});  // the command's default ties
+  for (size_t i = 1; i < csv.size(); ++i) EXPECT_EQ(csv[i][col("pareto")], front[i - 1] ? "1" : "0") << i;
+  EXPECT_NE(r.out.find(front[0] ? "default setting is on" : "default setting is NOT on"), std::string::npos) << r.out;
+  std::ifstream md(dir_ / "rep" / "report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("| **default** |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| fill=inpaint |"), std::string::npos) << text;
+  EXPECT_EQ(readImage((dir_ / "rep" / "report.png").string(), 0).pixels.size(), cv::Size(1200, 760));
+}
+
+TEST_F(Report, BadAxisAndFramesOutsideTheClipAreErrorsAndWriteNothing) {
+  RunResult r = runS3d("report " + q(clip_) + " -o " + q(dir_ / "rep") + " --axes filter,speed");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.err.find("speed"), std::string::npos) << r.err;
+  r = runS3d("report " + q(clip_) + " -o " + q(dir_ / "rep") + " --frames 0-3");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("frame 2 is outside the clip"), std::string::npos) << r.err;
+  EXPECT_TRUE(filesBelow(dir_ / "rep").empty());
+}
+
+}  // namespace
+}  // namespace s3d::test
