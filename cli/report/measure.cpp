@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <filesystem>
 #include <optional>
+#include <string>
 
 #include <opencv2/imgproc.hpp>
 
@@ -12,6 +14,8 @@
 #include "cli/render_output.h"
 #include "cli/report/inpaint_holes.h"
 #include "cli/stereo_options.h"
+#include "io/image_io.h"
+#include "io/sequence.h"
 
 namespace s3d::cli {
 namespace {
@@ -63,12 +67,6 @@ cv::Mat displayScale(const cv::Mat& rgba, double exposure, int frame) {
   return toCompareScale(f, CompareScale::Display, exposure, 1, "(report)", frame);
 }
 
-StereoRig rigOf(const Camera& cam, const ClipStereo& stereo, bool clamps) {
-  ClipStereo s = stereo;
-  if (!clamps) s.zMin = s.dBackPx = s.dFrontPx = 0;
-  return stereoRigOf(cam, s);
-}
-
 // Pooled error sums of one setting and class.
 struct ErrorSums {
   double mse = 0, ssim = 0, mae = 0, maxAbs = 0;  // MSE, SSIM, MAE times pixels
@@ -97,6 +95,69 @@ struct ErrorSums {
 
 constexpr EyeView kEyes[2] = {{"left", -0.5}, {"right", 0.5}};
 
+// One frame's conversion input: the center view, its rig and what the eyes are measured
+// against (display scale).
+struct SweepFrame {
+  int frame = 0;
+  cv::Mat depth;
+  DepthEncoding encoding;
+  StereoRig rig;  // with the clamps
+  int outWidth = 0;
+  double exposure = 1;
+  std::array<cv::Mat, 2> truth;
+  std::array<std::optional<std::array<cv::Mat, 2>>, 2> classes;  // per rig (clamps off, on)
+};
+
+StereoRig withoutClamps(StereoRig rig) {
+  rig.zMin = 0;
+  rig.dBackPx = rig.dFrontPx = kUnlimited;
+  return rig;
+}
+
+// The pixel classes of both eyes for the rig with or without clamps: a stretch-filled
+// conversion of the reference's center view (computed once per frame and rig).
+const std::array<cv::Mat, 2>& classesOf(SweepFrame& f, const cv::Mat& referenceColor, bool clamps,
+                                        std::vector<EyeResult>& scratch) {
+  auto& slot = f.classes[clamps ? 1 : 0];
+  if (!slot) {
+    ReprojectSettings rs;
+    rs.diagnostics = true;
+    reproject(scratch, referenceColor, f.depth, f.encoding, clamps ? f.rig : withoutClamps(f.rig), kEyes, f.outWidth,
+              rs);
+    slot = std::array<cv::Mat, 2>{scratch[0].pixelClass.clone(), scratch[1].pixelClass.clone()};
+  }
+  return *slot;
+}
+
+// Converts `color` (the center view as setting s renders it) with s, timed, and adds the
+// error of both eyes per class to `sums`; returns the time (ms).
+double measureSetting(SweepFrame& f, const cv::Mat& color, const cv::Mat& referenceColor, const SweepSetting& s,
+                      std::array<ErrorSums, kErrorClassCount>& sums, std::vector<EyeResult>& eyes,
+                      std::vector<EyeResult>& scratch) {
+  ReprojectSettings rs = s.reproject;
+  rs.diagnostics = s.inpaint;  // inpainting needs the empty pixels' mask
+  const StereoRig rig = s.clamps ? f.rig : withoutClamps(f.rig);
+  double best = 0;
+  {
+    const auto limit = limitThreads(threadsOf(s));
+    for (int run = 0; run < kConvertRuns; ++run) {
+      const auto start = Clock::now();
+      reproject(eyes, color, f.depth, f.encoding, rig, kEyes, f.outWidth, rs);
+      if (s.inpaint)
+        for (EyeResult& e : eyes) inpaintHoles(e);
+      const double ms = msSince(start);
+      best = run == 0 ? ms : std::min(best, ms);
+    }
+  }
+  const auto& cls = classesOf(f, referenceColor, s.clamps, scratch);
+  for (int e = 0; e < 2; ++e) {
+    const ErrorMaps maps = errorMaps(displayScale(eyes[e].color, f.exposure, f.frame), f.truth[e], 1);
+    for (const auto& [c, mask] : errorClassMasks(cls[e], cv::Mat()))
+      sums[static_cast<int>(c)].add(summarizeErrors(maps, mask));
+  }
+  return best;
+}
+
 }  // namespace
 
 std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& meshes, const std::vector<int>& frames,
@@ -121,7 +182,7 @@ std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& m
 
   std::vector<std::vector<double>> convertMs(settings.size());
   std::vector<std::array<ErrorSums, kErrorClassCount>> sums(settings.size());
-  std::vector<EyeResult> eyes, classEyes;
+  std::vector<EyeResult> eyes, scratch;
   int done = 0;
   for (int frame : frames) {
     for (auto& cfg : configs) {
@@ -132,53 +193,19 @@ std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& m
       cfg->storeMs.push_back(t.storeMs);
     }
     const RenderedFrame& ref = configs[0]->rendered;
-    const double exposure = ref.exposure.exposure;
-    const Camera& cam = ref.pose.camera;
-    const cv::Mat truth[2] = {displayScale(sceneRadianceRgba(*ref.left, ref.exposure.preExposure), exposure, frame),
-                              displayScale(sceneRadianceRgba(*ref.right, ref.exposure.preExposure), exposure, frame)};
-
-    // The pixel classes per rig (clamps on / off), from the reference's center view.
-    std::array<std::optional<std::array<cv::Mat, 2>>, 2> classes;
-    auto classesOf = [&](bool clamps) -> const std::array<cv::Mat, 2>& {
-      auto& slot = classes[clamps ? 1 : 0];
-      if (!slot) {
-        ReprojectSettings rs;
-        rs.diagnostics = true;
-        const cv::Mat color = halfQuantized(sceneRadianceRgba(ref.center, ref.exposure.preExposure));
-        reproject(classEyes, color, ref.center.gbuffer.depth, DepthEncoding{}, rigOf(cam, scene.stereo, clamps), kEyes,
-                  cam.width, rs);
-        slot = std::array<cv::Mat, 2>{classEyes[0].pixelClass.clone(), classEyes[1].pixelClass.clone()};
-      }
-      return *slot;
-    };
-
-    for (size_t i = 0; i < settings.size(); ++i) {
-      const SweepSetting& s = settings[i];
-      const RenderedFrame& rf = configs[configOf[i]]->rendered;
-      const cv::Mat color = halfQuantized(sceneRadianceRgba(rf.center, rf.exposure.preExposure));
-      ReprojectSettings rs = s.reproject;
-      rs.diagnostics = s.inpaint;  // inpainting needs the empty pixels' mask
-      {
-        const auto limit = limitThreads(threadsOf(s));
-        double best = 0;
-        for (int run = 0; run < kConvertRuns; ++run) {
-          const auto start = Clock::now();
-          reproject(eyes, color, rf.center.gbuffer.depth, DepthEncoding{}, rigOf(cam, scene.stereo, s.clamps), kEyes,
-                    cam.width, rs);
-          if (s.inpaint)
-            for (EyeResult& e : eyes) inpaintHoles(e);
-          const double ms = msSince(start);
-          best = run == 0 ? ms : std::min(best, ms);
-        }
-        convertMs[i].push_back(best);
-      }
-      const auto& cls = classesOf(s.clamps);
-      for (int e = 0; e < 2; ++e) {
-        const ErrorMaps maps = errorMaps(displayScale(eyes[e].color, exposure, frame), truth[e], 1);
-        for (const auto& [c, mask] : errorClassMasks(cls[e], cv::Mat()))
-          sums[i][static_cast<int>(c)].add(summarizeErrors(maps, mask));
-      }
-    }
+    SweepFrame f;
+    f.frame = frame;
+    f.depth = ref.center.gbuffer.depth;
+    f.rig = stereoRigOf(ref.pose.camera, scene.stereo);
+    f.outWidth = ref.pose.camera.width;
+    f.exposure = ref.exposure.exposure;
+    f.truth = {displayScale(sceneRadianceRgba(*ref.left, ref.exposure.preExposure), f.exposure, frame),
+               displayScale(sceneRadianceRgba(*ref.right, ref.exposure.preExposure), f.exposure, frame)};
+    std::vector<cv::Mat> colors(configs.size());  // the center view as each configuration stores it
+    for (size_t c = 0; c < configs.size(); ++c)
+      colors[c] = halfQuantized(sceneRadianceRgba(configs[c]->rendered.center, configs[c]->rendered.exposure.preExposure));
+    for (size_t i = 0; i < settings.size(); ++i)
+      convertMs[i].push_back(measureSetting(f, colors[configOf[i]], colors[0], settings[i], sums[i], eyes, scratch));
     if (progress) progress(++done, int(frames.size()));
   }
 
@@ -193,6 +220,89 @@ std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& m
       if (configs[c]->setting.format == SweepSetting{}.format && configs[c]->setting.threads == settings[i].threads)
         shared = c;
     out[i].renderMs = median(configs[shared]->rasterShadeMs) + median(configs[configOf[i]]->storeMs);
+    out[i].convertMs = median(convertMs[i]);
+    for (int c = 0; c < kErrorClassCount; ++c) out[i].errors[c] = sums[i][c].pooled();
+  }
+  return out;
+}
+
+namespace {
+
+// The color channels R, G, B, A of a frame read from a file, as CV_32FC4 (A = 1 if absent).
+cv::Mat rgbaOf(const Frame& in, const std::string& file, int frame) {
+  std::vector<cv::Mat> planes(in.color.channels());
+  cv::split(in.color, planes);
+  std::vector<cv::Mat> rgba;
+  for (const char* name : {"R", "G", "B", "A"}) {
+    const auto it = std::find(in.colorChannels.begin(), in.colorChannels.end(), name);
+    if (it != in.colorChannels.end()) rgba.push_back(planes[it - in.colorChannels.begin()]);
+    else if (std::string(name) == "A") rgba.push_back(cv::Mat(in.color.size(), CV_32F, cv::Scalar(1)));
+    else throw IoError(file + " (frame " + std::to_string(frame) + "): no channel " + name);
+  }
+  cv::Mat out;
+  cv::merge(rgba, out);
+  return out;
+}
+
+std::optional<double> attributeNumber(const Frame& in, const std::string& name) {
+  for (const auto& [key, value] : in.attributes)
+    if (key == name) {
+      try {
+        return std::stod(value);
+      } catch (const std::exception&) {
+        return std::nullopt;
+      }
+    }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::vector<SettingResult> measureSweepOnFiles(const std::string& dir, const std::vector<int>& frames,
+                                               const std::vector<SweepSetting>& settings,
+                                               const std::function<void(int, int)>& progress) {
+  for (const SweepSetting& s : settings)
+    if (s.format != settings.front().format)
+      throw OptionError("setting " + settingLabel(s) + " changes the render: it needs a clip, not the frames in " + dir);
+  std::vector<std::vector<double>> convertMs(settings.size());
+  std::vector<std::array<ErrorSums, kErrorClassCount>> sums(settings.size());
+  std::vector<EyeResult> eyes, scratch;
+  int done = 0;
+  for (int frame : frames) {
+    const std::filesystem::path d(dir);
+    const std::string center = (d / expandPattern("center.####.exr", frame)).string();
+    FrameSource src;
+    src.colorPath = center;
+    src.frame = frame;
+    const Frame in = readFrame(src);
+    const FrameRig fr = resolveFrameRig(StereoOptions{}, in.color.cols, in.depthCodeMax, in.attributes, center, frame);
+    SweepFrame f;
+    f.frame = frame;
+    f.depth = in.depth;
+    f.encoding = fr.encoding;
+    f.rig = fr.rig;
+    f.outWidth = fr.outWidth;
+    const cv::Mat color = rgbaOf(in, center, frame);
+    std::array<ComparedFile, 2> truth;
+    std::array<std::string, 2> truthPath;
+    for (int e = 0; e < 2; ++e) {
+      truthPath[e] = (d / expandPattern(std::string(kEyes[e].name) + ".####.exr", frame)).string();
+      truth[e] = readComparedFile(truthPath[e], frame, true);
+      if (truth[e].rgb.cols != f.outWidth || truth[e].rgb.rows != in.color.rows)
+        throw IoError(truthPath[e] + " (frame " + std::to_string(frame) + "): the true eye is " +
+                      std::to_string(truth[e].rgb.cols) + "x" + std::to_string(truth[e].rgb.rows) + " but " + center +
+                      " makes eyes of " + std::to_string(f.outWidth) + "x" + std::to_string(in.color.rows));
+    }
+    f.exposure = attributeNumber(in, "s3d:exposure").value_or(truth[0].exposure.value_or(1.0));
+    for (int e = 0; e < 2; ++e)
+      f.truth[e] = toCompareScale(truth[e], CompareScale::Display, f.exposure, 1, truthPath[e], frame);
+    for (size_t i = 0; i < settings.size(); ++i)
+      convertMs[i].push_back(measureSetting(f, color, color, settings[i], sums[i], eyes, scratch));
+    if (progress) progress(++done, int(frames.size()));
+  }
+  std::vector<SettingResult> out(settings.size());
+  for (size_t i = 0; i < settings.size(); ++i) {
+    out[i].setting = settings[i];
     out[i].convertMs = median(convertMs[i]);
     for (int c = 0; c < kErrorClassCount; ++c) out[i].errors[c] = sums[i][c].pooled();
   }

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "cli/error_classes.h"
@@ -37,5 +38,14 @@ struct SettingResult {
 std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& meshes, const std::vector<int>& frames,
                                         const FrameSettings& base, const std::vector<SweepSetting>& settings,
                                         const std::function<void(int, int)>& progress = {});
+
+// The same over frames that `s3d render --truth` wrote to `dir`: center.####.exr (color, Z,
+// the rig in its s3d:* header) against left.####.exr and right.####.exr, at the header's
+// exposure. Nothing is rendered: renderMs is 0. Throws OptionError for a setting that changes
+// the render (hdr_format), IoError naming the file and frame for a missing or bad file or a
+// true eye of another size than the conversion makes.
+std::vector<SettingResult> measureSweepOnFiles(const std::string& dir, const std::vector<int>& frames,
+                                               const std::vector<SweepSetting>& settings,
+                                               const std::function<void(int, int)>& progress = {});
 
 }  // namespace s3d::cli

@@ -27,31 +27,56 @@ namespace s3d::cli {
 namespace {
 
 struct ReportOptions {
-  std::string clip;
+  std::string clip;  // a clip file, or a folder that s3d render --truth wrote
   std::string outputDir;
   std::string framesText;
   FrameSettings frame;
   std::vector<std::string> axes = sweepAxes();
+  bool axesGiven = false;
   double tieTimePercent = 5;
   double tiePsnrDb = 0.05;
   bool quiet = false;
 };
 
+// The frames of a render folder: --frames, else every center.####.exr in it, in order.
+std::vector<int> folderFrames(const ReportOptions& o) {
+  if (!o.framesText.empty()) return parseFrames(o.framesText);
+  std::vector<int> frames;
+  for (const auto& entry : std::filesystem::directory_iterator(o.clip)) {
+    const std::string name = entry.path().filename().string();
+    const bool digits = name.size() == 15 && std::all_of(name.begin() + 7, name.begin() + 11, ::isdigit);
+    if (digits && name.starts_with("center.") && name.ends_with(".exr")) frames.push_back(std::stoi(name.substr(7, 4)));
+  }
+  std::sort(frames.begin(), frames.end());
+  if (frames.empty())
+    throw OptionError(o.clip + ": no center.####.exr in the folder (give a clip, or a folder that s3d render --truth wrote)");
+  return frames;
+}
+
 int runReport(const ReportOptions& o) {
   const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
-  const std::vector<SweepSetting> settings = sweepSettings(o.axes, cores);
-  const Scene scene = loadClip(o.clip);
-  const std::vector<int> frames = clipFrames(o.framesText, scene, o.clip);
-  const SceneMeshes meshes = buildMeshes(scene);
-  if (!o.quiet)
-    std::printf("report: %zu settings over %zu frames of %s\n", settings.size(), frames.size(), o.clip.c_str());
-
-  std::vector<SettingResult> results =
-      measureSweep(scene, meshes, frames, o.frame, settings, [&](int done, int total) {
-        if (o.quiet) return;
-        std::printf("\r  frame %d of %d", done, total);
-        std::fflush(stdout);
-      });
+  const bool folder = std::filesystem::is_directory(o.clip);
+  std::vector<std::string> axes = o.axes;
+  if (folder && !o.axesGiven) std::erase(axes, "hdr_format");  // the frames are stored already
+  const std::vector<SweepSetting> settings = sweepSettings(axes, cores);
+  std::vector<int> frames;
+  std::vector<SettingResult> results;
+  auto progress = [&](int done, int total) {
+    if (o.quiet) return;
+    std::printf("\r  frame %d of %d", done, total);
+    std::fflush(stdout);
+  };
+  if (folder) {
+    frames = folderFrames(o);
+    if (!o.quiet) std::printf("report: %zu settings over %zu frames in %s\n", settings.size(), frames.size(), o.clip.c_str());
+    results = measureSweepOnFiles(o.clip, frames, settings, progress);
+  } else {
+    const Scene scene = loadClip(o.clip);
+    frames = clipFrames(o.framesText, scene, o.clip);
+    const SceneMeshes meshes = buildMeshes(scene);
+    if (!o.quiet) std::printf("report: %zu settings over %zu frames of %s\n", settings.size(), frames.size(), o.clip.c_str());
+    results = measureSweep(scene, meshes, frames, o.frame, settings, progress);
+  }
   if (!o.quiet) std::printf("\n");
 
   std::vector<double> times, psnr;
@@ -73,7 +98,9 @@ int runReport(const ReportOptions& o) {
   ImageToWrite plot;
   const std::string title = std::filesystem::path(o.clip).filename().string() + ", " + std::to_string(frames.size()) +
                             " frame" + (frames.size() == 1 ? "" : "s") + ": error against run time";
-  plot.pixels = errorTimePlot(points, title, "time per frame, ms (center view + both eyes)",
+  plot.pixels = errorTimePlot(points, title,
+                              folder ? "time per frame, ms (both eyes from the stored center view)"
+                                     : "time per frame, ms (center view + both eyes)",
                               "PSNR of both eyes vs the true renders, dB (display)");
   plot.transfer = Transfer::SRGB;
   writeImage((dir / "report.png").string(), plot, frames.back(), PixelType::UInt8);
@@ -95,12 +122,19 @@ Command addReportCommand(CLI::App& root) {
       "report",
       "Error against run time: render a clip with its true eyes, sweep the settings one axis at a time, "
       "write a table (Markdown, CSV) and a plot with the Pareto front");
-  app->add_option("clip", o->clip, "Clip file (JSON), e.g. clips/track.json")->required()->check(CLI::ExistingFile);
+  app->add_option("clip", o->clip,
+                  "Clip file (JSON), e.g. clips/track.json, or a folder that s3d render --truth wrote "
+                  "(center.####.exr against left.####.exr and right.####.exr)")
+      ->required()
+      ->check(CLI::ExistingPath);
   app->add_option("-o,--output", o->outputDir, "Output folder (report.md, report.csv, report.png)")->required();
   addClipFrameOptions(*app, o->framesText, f);
   std::string axesHelp = "Axes to sweep, comma-separated (default all:";
   for (const std::string& a : sweepAxes()) axesHelp += " " + a;
-  app->add_option("--axes", o->axes, axesHelp + ")")->delimiter(',')->check(CLI::IsMember(sweepAxes()));
+  app->add_option("--axes", o->axes, axesHelp + "; a folder: all but hdr_format)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(sweepAxes()))
+      ->each([o](const std::string&) { o->axesGiven = true; });
   app->add_option("--tie-time-percent", o->tieTimePercent,
                   "Times within this many percent tie on the Pareto front (default 5: run-to-run noise)")
       ->check(CLI::Range(0.0, 100.0));

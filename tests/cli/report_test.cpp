@@ -221,6 +221,31 @@ TEST_F(Report, WritesTableCsvAndPlotAndMarksTheFrontOfItsOwnFigures) {
   EXPECT_EQ(readImage((dir_ / "rep" / "report.png").string(), 0).pixels.size(), cv::Size(1200, 760));
 }
 
+TEST_F(Report, OnTheFramesRenderWroteItMeasuresWhatItMeasuresOnTheClip) {
+  const std::string size = " --width 96 --height 54 --overscan 4";
+  RunResult r = runS3d("render " + q(clip_) + " -o " + q(dir_ / "frames") + size + " --truth --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  r = runS3d("report " + q(clip_) + " -o " + q(dir_ / "clip") + size + " --axes fill --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  r = runS3d("report " + q(dir_ / "frames") + " -o " + q(dir_ / "files") + " --axes fill --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto a = readCsv(dir_ / "clip" / "report.csv"), b = readCsv(dir_ / "files" / "report.csv");
+  ASSERT_EQ(a.size(), 5u);
+  ASSERT_EQ(b.size(), a.size());
+  const auto& head = a[0];
+  for (size_t i = 1; i < a.size(); ++i)
+    for (size_t c = 0; c < head.size(); ++c) {
+      if (head[c].ends_with("_ms") || head[c] == "pareto") continue;  // times differ; no render from files
+      EXPECT_EQ(b[i][c], a[i][c]) << head[c] << " of " << a[i][1];
+    }
+  for (size_t i = 1; i < b.size(); ++i) EXPECT_EQ(b[i][4], "0");  // render_ms: nothing rendered
+  // A stored frame has no render settings to sweep.
+  r = runS3d("report " + q(dir_ / "frames") + " -o " + q(dir_ / "hdr") + " --axes hdr_format --quiet");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("needs a clip"), std::string::npos) << r.err;
+  EXPECT_TRUE(filesBelow(dir_ / "hdr").empty());
+}
+
 TEST_F(Report, BadAxisAndFramesOutsideTheClipAreErrorsAndWriteNothing) {
   RunResult r = runS3d("report " + q(clip_) + " -o " + q(dir_ / "rep") + " --axes filter,speed");
   EXPECT_NE(r.exitCode, 0);
