@@ -2,8 +2,9 @@
 // both eyes of a 1920x1080 RGBA float frame + float depth, linear filter, stretch fill,
 // against two cv::remap (INTER_LINEAR, same image) and a memcpy of the same bytes
 // (source color + depth into each eye's color + depth), at 1 and 2 threads. Every
-// contender writes into buffers it reuses across iterations, as a sequence conversion does,
-// and touches them once before timing (page faults are expensive on this VM).
+// contender allocates its outputs once, runs one untimed pass of exactly what it times (the
+// first touch of the pages: page faults are expensive on this VM, and warm caches and TLBs
+// for all alike), then times passes into the same buffers, as a sequence conversion does.
 // Run: build/tests/s3d_bench   (prints ratios after the table)
 #include <benchmark/benchmark.h>
 
@@ -136,11 +137,11 @@ void BM_MemcpySameBytes(benchmark::State& state) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
   const auto& f = frame();
   cv::Mat color[2], depth[2];
-  for (int e = 0; e < 2; ++e) {  // allocated and touched once
-    color[e] = cv::Mat::zeros(kH, kW, CV_32FC4);
-    depth[e] = cv::Mat::zeros(kH, kW, CV_32FC1);
+  for (int e = 0; e < 2; ++e) {  // allocated once, outside the timed loop
+    color[e].create(kH, kW, CV_32FC4);
+    depth[e].create(kH, kW, CV_32FC1);
   }
-  for (auto _ : state) {
+  auto copyFrame = [&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, kH, 16), [&](const tbb::blocked_range<int>& rows) {
       for (int y = rows.begin(); y < rows.end(); ++y)
         for (int e = 0; e < 2; ++e) {
@@ -148,6 +149,10 @@ void BM_MemcpySameBytes(benchmark::State& state) {
           std::memcpy(depth[e].ptr(y), f.depth.ptr(y), kW * 4);
         }
     }, tbb::simple_partitioner());
+  };
+  copyFrame();  // first touch of the pages, one untimed pass as the other contenders do
+  for (auto _ : state) {
+    copyFrame();
     benchmark::DoNotOptimize(color[0].data);
   }
 }
