@@ -201,15 +201,28 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
     float* d = dst + 4 * ptrdiff_t(x0);
 #if defined(__SSE2__)
     // Aligned source pixels (cv::Mat rows of 16-byte pixels are): loads fold into the
-    // arithmetic, three instructions and a store per pixel.
+    // arithmetic, three instructions and a store per pixel. GCC keeps the twice-read pixel
+    // in a register instead (a copy more per pixel): the asm statements fold both reads.
     if (stream && reinterpret_cast<uintptr_t>(a) % 16 == 0) {
       const __m128 tv = _mm_set1_ps(t);
-#pragma GCC unroll 4
-      for (size_t q = 0; q < n; ++q) {
-        const __m128 a0 = _mm_load_ps(a + 4 * q);
-        const __m128 diff = _mm_sub_ps(_mm_load_ps(a + 4 * q + 4), a0);
-        _mm_stream_ps(d + 4 * q, _mm_add_ps(_mm_mul_ps(diff, tv), _mm_load_ps(a + 4 * q)));
+      auto pixel = [&](size_t q) {  // (a1 - a0) * t + a0, the operand order of the loop below
+        __m128 v = _mm_load_ps(a + 4 * q + 4);
+        const __m128& a0 = *reinterpret_cast<const __m128*>(a + 4 * q);
+#if defined(__GNUC__)
+        __asm__("subps %1, %0" : "+x"(v) : "m"(a0));
+        v = _mm_mul_ps(v, tv);
+        __asm__("addps %1, %0" : "+x"(v) : "m"(a0));
+#else
+        v = _mm_add_ps(_mm_mul_ps(_mm_sub_ps(v, a0), tv), a0);
+#endif
+        _mm_stream_ps(d + 4 * q, v);
+      };
+      size_t q = 0;
+      for (; q + 8 <= n; q += 8) {
+#pragma GCC unroll 8
+        for (size_t u = 0; u < 8; ++u) pixel(q + u);
       }
+      for (; q < n; ++q) pixel(q);
       std::memcpy(depthDst + x0, depthSrc + x0 + nearestBase, n * sizeof(float));
       return;
     }
