@@ -60,9 +60,11 @@ inline float inverseDepth(float v, int x, float rayY2, float gl, const Linear01&
   }
 }
 
-// Branch-free per pixel (selects only), so that GCC vectorizes the common kinds.
-template <DepthKind Kind, bool Flags>
-void decodeMetric(const ParallaxRow& out, const float* depth, int n, int y, int srcWidth,
+// Branch-free per pixel (selects only), so that GCC vectorizes the common kinds. Lazy: the
+// z kind's vector loop leaves depthOut unwritten while no value is invalid, and returns
+// true when the whole row is valid (depthOut is then the stored row itself, unwritten).
+template <DepthKind Kind, bool Flags, bool Lazy = false>
+bool decodeMetric(const ParallaxRow& out, const float* depth, int n, int y, int srcWidth,
                   int srcHeight, const DepthEncoding& enc, const StereoRig& rig) {
   const float fb = float(rig.focalPx * rig.interaxial);
   const float invZc = float(1.0 / rig.convergence);
@@ -80,6 +82,7 @@ void decodeMetric(const ParallaxRow& out, const float* depth, int n, int y, int 
   const float gl = Kind == DepthKind::ZBuffer && enc.zbuffer == ZBufferConvention::GL ? 1.f : 0.f;
   constexpr float kInf = std::numeric_limits<float>::infinity();
   int x = 0;
+  bool lazyTail = false;  // Lazy and every value valid
 #if defined(__SSE2__)
   if constexpr (Kind == DepthKind::Z && !Flags) {
     // The common kind by hand: GCC's if-conversion of the loop below costs twice as much.
@@ -93,6 +96,7 @@ void decodeMetric(const ParallaxRow& out, const float* depth, int n, int y, int 
     float* __restrict dPx = out.dPx;
     float* __restrict key = out.key;
     float* __restrict depthOut = out.depthOut;
+    __m128 anyInvalid = zero;
     for (; x + 4 <= n; x += 4) {
       const __m128 v = _mm_loadu_ps(depth + x);
       const __m128 wRaw = _mm_div_ps(one, v);  // v > 0: in (0, inf], so wRaw >= 0 holds
@@ -102,7 +106,22 @@ void decodeMetric(const ParallaxRow& out, const float* depth, int n, int y, int 
       const __m128 dRaw = _mm_mul_ps(fbV, _mm_sub_ps(invZcV, wc));
       _mm_storeu_ps(dPx + x, _mm_max_ps(minusFront, _mm_min_ps(dBackV, dRaw)));
       _mm_storeu_ps(key + x, _mm_xor_ps(w, sign));
-      _mm_storeu_ps(depthOut + x, _mm_or_ps(_mm_and_ps(invalid, inf), _mm_andnot_ps(invalid, v)));
+      if constexpr (Lazy)
+        anyInvalid = _mm_or_ps(anyInvalid, invalid);
+      else
+        _mm_storeu_ps(depthOut + x, _mm_or_ps(_mm_and_ps(invalid, inf), _mm_andnot_ps(invalid, v)));
+    }
+    if constexpr (Lazy) {
+      bool tailInvalid = false;
+      for (int q = x; q < n; ++q) tailInvalid |= (depth[q] == sentinel) | !(depth[q] > 0.f);
+      if (_mm_movemask_ps(anyInvalid) == 0 && !tailInvalid) {
+        lazyTail = true;  // the scalar loop below still writes the tail: harmless
+      } else {
+        for (int q = 0; q < x; ++q) {  // the vector loop's select, as it would have stored it
+          const float v = depth[q];
+          depthOut[q] = (v == sentinel) | !(v > 0.f) ? kInf : v;
+        }
+      }
     }
   }
 #endif
@@ -125,6 +144,7 @@ void decodeMetric(const ParallaxRow& out, const float* depth, int n, int y, int 
       out.flags[x] = uint8_t((invalid ? kFlagInvalid : 0) | (wc < w ? kFlagMinZ : 0) |
                              (dRaw > dBack ? kFlagSepBack : 0) | (dRaw < -dFront ? kFlagSepFront : 0));
   }
+  return lazyTail;
 }
 
 template <DepthKind Kind>
@@ -159,6 +179,17 @@ void decodeDisparity(const ParallaxRow& out, const float* depth, int n,
 }
 
 }  // namespace
+
+const float* decodeDepthRowOrAlias(const ParallaxRow& out, const float* depth, int n, int y,
+                                   int srcWidth, int srcHeight, const DepthEncoding& enc,
+                                   const StereoRig& rig) {
+  if (enc.kind == DepthKind::Z && !out.flags)
+    return decodeMetric<DepthKind::Z, false, true>(out, depth, n, y, srcWidth, srcHeight, enc, rig)
+               ? depth
+               : out.depthOut;
+  decodeDepthRow(out, depth, n, y, srcWidth, srcHeight, enc, rig);
+  return out.depthOut;
+}
 
 void decodeDepthRow(const ParallaxRow& out, const float* depth, int n, int y, int srcWidth,
                     int srcHeight, const DepthEncoding& enc, const StereoRig& rig) {

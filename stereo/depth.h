@@ -64,4 +64,11 @@ inline bool keysAlwaysFinite(DepthKind kind) { return kind != DepthKind::Dispari
 void decodeDepthRow(const ParallaxRow& out, const float* depth, int n, int y, int srcWidth,
                     int srcHeight, const DepthEncoding& enc, const StereoRig& rig);
 
+// decodeDepthRow, except that out.depthOut may be left (partly) unwritten: returns the row
+// the eyes output as depth, which is out.depthOut, or `depth` itself where the two would be
+// equal (planar z without flags and without an invalid value in the row: a copy saved).
+const float* decodeDepthRowOrAlias(const ParallaxRow& out, const float* depth, int n, int y,
+                                   int srcWidth, int srcHeight, const DepthEncoding& enc,
+                                   const StereoRig& rig);
+
 }  // namespace s3d

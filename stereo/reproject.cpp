@@ -135,7 +135,7 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
                          wantFlags ? s.flags.data() : nullptr};
     for (int y = rows.begin(); y != rows.end(); ++y) {
       StageClock clock(wantStats);
-      decodeDepthRow(pr, depth.ptr<float>(y), srcW, y, srcW, h, enc, rig);
+      const float* depthRow = decodeDepthRowOrAlias(pr, depth.ptr<float>(y), srcW, y, srcW, h, enc, rig);
       if (wantStats) {
         std::copy(s.dPx.begin(), s.dPx.end(), dPlane.ptr<float>(y));
         std::copy(s.flags.begin(), s.flags.end(), flagPlane.ptr<uint8_t>(y));
@@ -155,7 +155,7 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
           computeTaps(s.raster, srcW, ch);
           clock.lap(ls, kRaster);
           sampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), color.ptr<float>(y),
-                    s.depthOut.data(), ch, srcW, s.raster, settings.filter);
+                    depthRow, ch, srcW, s.raster, settings.filter);
         } else {
           sizeItems(s.items, outWidth);  // no clearItems: the scatter writes every bin
           // The other eye of a symmetric pair shares this row's source links.
@@ -167,7 +167,7 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
           clock.lap(ls, kFill);
           // Positions, taps and sampling in one pass: its time counts as "sample".
           rasterSampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), s.raster, s.items,
-                          color.ptr<float>(y), s.depthOut.data(), ch, srcW, margin,
+                          color.ptr<float>(y), depthRow, ch, srcW, margin,
                           settings.filter, diag || wantStats);
         }
         clock.lap(ls, kSample);

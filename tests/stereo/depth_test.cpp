@@ -198,5 +198,42 @@ TEST(DepthDecode, WithoutFlagsIsBitIdenticalToWithFlags) {
   }
 }
 
+// The kernel's decode leaves the output depth unwritten where it is the stored row itself:
+// whatever row it hands back holds, bit for bit, what decodeDepthRow writes as depthOut,
+// with and without invalid values (at the start, inside the vector loop, in the scalar
+// tail), at every length around the vector width, for every kind.
+TEST(DepthDecode, OutputDepthOrItsAliasIsBitIdenticalToDepthOut) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const std::vector<float> bad = {0.f, -0.f, std::nanf(""), -1.f, 7.f /* sentinel */, -kInf};
+  for (const DepthKind kind : {DepthKind::Z, DepthKind::Distance, DepthKind::Disparity}) {
+    for (int n = 1; n <= 13; ++n) {
+      for (int badAt = -1; badAt < n; ++badAt) {
+        for (const float b : bad) {
+          std::vector<float> values(static_cast<size_t>(n));
+          for (int i = 0; i < n; ++i) values[size_t(i)] = 0.7f + 0.37f * float(i * i);
+          values[0] = 1e-40f;  // denormal: valid, w = inf kept finite
+          if (badAt >= 0) values[size_t(badAt)] = b;
+          DepthEncoding enc;
+          enc.kind = kind;
+          enc.invalidValue = 7.0;
+          const size_t len = static_cast<size_t>(n);
+          std::vector<float> d(len), key(len), z(len), zLazy(len, -5.f);
+          decodeDepthRow({d.data(), key.data(), z.data(), nullptr}, values.data(), n, 0, n, 1, enc, testRig());
+          const float* row = decodeDepthRowOrAlias({d.data(), key.data(), zLazy.data(), nullptr},
+                                                   values.data(), n, 0, n, 1, enc, testRig());
+          ASSERT_TRUE(row == zLazy.data() || row == values.data());
+          if (badAt >= 0 && !std::isnan(b) && b > 0.f && b != 7.f) continue;  // not invalid
+          if (badAt >= 0) {
+            EXPECT_EQ(row, zLazy.data()) << "an invalid value must be replaced";
+          }
+          for (int i = 0; i < n; ++i)
+            ASSERT_EQ(std::memcmp(&row[i], &z[size_t(i)], 4), 0)
+                << "kind " << int(kind) << " n " << n << " invalid at " << badAt << " value " << b;
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace s3d
