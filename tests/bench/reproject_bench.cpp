@@ -8,6 +8,7 @@
 // Run: build/tests/s3d_bench   (prints ratios after the table)
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <random>
@@ -157,23 +158,29 @@ void BM_MemcpySameBytes(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_StereoBothEyes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_StereoBothEyesSlanted)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_TwoRemaps)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_MemcpySameBytes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// With repetitions, also the fastest one: other jobs on a shared machine only ever add time,
+// so on a loaded machine the minima compare the contenders more fairly than the medians.
+double fastest(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
+
+BENCHMARK(BM_StereoBothEyes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_StereoBothEyesSlanted)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_TwoRemaps)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_MemcpySameBytes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 
 // Remembers each run's real time so that main() can print the ratios of the same run: the
 // median when repetitions give one (also with --benchmark_report_aggregates_only, which
 // reports no single runs), else the run itself.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
-  std::map<std::string, double> ms;
+  std::map<std::string, double> ms, minMs;  // minMs: only with repetitions
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
       const std::string name = r.run_name.str();
       if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
         ms[name] = r.GetAdjustedRealTime();
         medians.insert(name);
+      } else if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "min") {
+        minMs[name] = r.GetAdjustedRealTime();
       } else if (r.run_type == Run::RT_Iteration && !medians.count(name)) {
         ms[name] = r.GetAdjustedRealTime();
       }
@@ -191,18 +198,23 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  auto get = [&](const std::string& n) {
-    for (const auto& [name, t] : reporter.ms)
+  auto getFrom = [](const std::map<std::string, double>& m, const std::string& n) {
+    for (const auto& [name, t] : m)
       if (name.rfind(n, 0) == 0) return t;
     return 0.0;
   };
-  for (int t : {1, 2}) {
-    const std::string s = "/" + std::to_string(t) + "/real_time";
-    const double stereo = get("BM_StereoBothEyes" + s), remap = get("BM_TwoRemaps" + s),
-                 copy = get("BM_MemcpySameBytes" + s);
-    if (stereo > 0 && remap > 0 && copy > 0)
-      std::printf("threads %d: stereo %.2f ms = %.2fx two remaps (%.2f ms), %.2fx memcpy (%.2f ms)\n",
-                  t, stereo, stereo / remap, remap, stereo / copy, copy);
+  auto get = [&](const std::string& n) { return getFrom(reporter.ms, n); };
+  for (const bool fastestRuns : {false, true}) {
+    for (int t : {1, 2}) {
+      const auto& m = fastestRuns ? reporter.minMs : reporter.ms;
+      const std::string s = "/" + std::to_string(t) + "/real_time";
+      const double stereo = getFrom(m, "BM_StereoBothEyes" + s), remap = getFrom(m, "BM_TwoRemaps" + s),
+                   copy = getFrom(m, "BM_MemcpySameBytes" + s);
+      if (stereo > 0 && remap > 0 && copy > 0)
+        std::printf("threads %d%s: stereo %.2f ms = %.2fx two remaps (%.2f ms), %.2fx memcpy (%.2f ms)\n",
+                    t, fastestRuns ? " (fastest repetitions)" : "", stereo, stereo / remap, remap,
+                    stereo / copy, copy);
+    }
   }
   const double s1 = get("BM_StereoBothEyes/1/"), s2 = get("BM_StereoBothEyes/2/");
   if (s1 > 0 && s2 > 0) std::printf("stereo scaling 1 -> 2 threads: %.2fx\n", s1 / s2);
