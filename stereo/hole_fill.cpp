@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <span>
 
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -109,8 +110,9 @@ namespace {
 void listUnlinked(ItemBuffer& it) {
   const int pairs = it.width + 1;
   const float* link = it.link.data();
-  std::vector<int32_t>& out = it.unlinked;
-  out.clear();
+  if (it.unlinked.size() < size_t(pairs)) it.unlinked.resize(size_t(pairs));
+  int32_t* const first = it.unlinked.data();
+  int32_t* out = first;
   int j = 0;
 #if defined(__SSE2__)
   // Links are 1.f or 0.f: as int32 they saturate to 0x7fff / 0 when packed to int16, and
@@ -122,11 +124,12 @@ void listUnlinked(ItemBuffer& it) {
     const __m128i l3 = _mm_castps_si128(_mm_loadu_ps(link + j + 12));
     const __m128i bytes = _mm_packs_epi16(_mm_packs_epi32(l0, l1), _mm_packs_epi32(l2, l3));
     unsigned m = unsigned(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_setzero_si128())));
-    for (; m != 0; m &= m - 1) out.push_back(j + std::countr_zero(m));
+    for (; m != 0; m &= m - 1) *out++ = j + std::countr_zero(m);
   }
 #endif
   for (; j < pairs; ++j)
-    if (link[j] == 0.f) out.push_back(j);
+    if (link[j] == 0.f) *out++ = j;
+  it.unlinkedCount = size_t(out - first);
 }
 
 void removeListedCracks(ItemBuffer& it) {
@@ -134,7 +137,7 @@ void removeListedCracks(ItemBuffer& it) {
   const float* link = it.link.data();
   // Only an item linked to neither bin neighbour can be a crack: visit bins m whose left
   // link is missing, then test the right link and occupancy.
-  for (const int j : it.unlinked) {
+  for (const int j : std::span(it.unlinked.data(), it.unlinkedCount)) {
     if (j + 2 >= bins) break;
     const int m = j + 1;
     if (link[m] != 0.f || !occupied(it, m)) continue;
@@ -152,7 +155,7 @@ void removeListedCracks(ItemBuffer& it) {
 void fillListedHoles(ItemBuffer& it, HoleFill fill) {
   const int bins = it.width + 2;
   const int32_t* u = it.unlinked.data();
-  const int32_t* uEnd = u + it.unlinked.size();
+  const int32_t* uEnd = u + it.unlinkedCount;
   // The first empty bin >= j, or bins. An empty bin has no link on its left.
   auto nextEmpty = [&](int j) {
     if (j < bins && !occupied(it, j)) return j;

@@ -48,7 +48,10 @@ struct ItemBuffer {
   std::vector<float> srcOldX, srcNewX, srcShift, srcLink, srcSame;
   std::vector<uint8_t> runStart;
   std::vector<int32_t> touched;   // pairs whose links the scatter has to test in full
-  std::vector<int32_t> unlinked;  // hole pass scratch: the pairs without a link, ascending
+  // Hole pass scratch: the pairs without a link, ascending, in the first unlinkedCount
+  // entries (the vector keeps the size of a row's pairs: no push_back per entry).
+  std::vector<int32_t> unlinked;
+  size_t unlinkedCount = 0;
 };
 
 // The class of bin j.
