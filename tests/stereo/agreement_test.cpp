@@ -105,6 +105,59 @@ TEST(Agreement, FastKernelMatchesSlowReferenceOnLongFlatRuns) {
   }
 }
 
+// Content without flat runs takes the general raster path (positions, taps, samplers in
+// whole groups of four, scalar tails): slanted surfaces (quarter-pixel slopes) and noise
+// (an own quarter-pixel level at every pixel), at every width from 1 to 101 (every tail
+// length, rows narrower than a group), 1, 3 and 4 channels, with and without overscan.
+void slantedNoisyScene(std::mt19937& rng, int w, int h, int channels, cv::Mat& color, cv::Mat& disp) {
+  color.create(h, w, CV_32FC(channels));
+  disp.create(h, w, CV_32FC1);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  std::uniform_int_distribution<int> segLen(2, 30), level(-40, 40), slope(1, 3), coin(0, 1);
+  for (int y = 0; y < h; ++y) {
+    int x = 0;
+    while (x < w) {
+      const int n = segLen(rng);
+      const bool noise = coin(rng) == 0;
+      const float base = 0.25f * float(level(rng));
+      const float s = 0.25f * float(slope(rng)) * (coin(rng) ? 1.f : -1.f);
+      for (int i = 0; i < n && x < w; ++i, ++x)
+        disp.at<float>(y, x) = noise ? 0.25f * float(level(rng)) : base + s * float(i);
+    }
+    for (int x2 = 0; x2 < w * channels; ++x2) color.ptr<float>(y)[x2] = u(rng);
+  }
+}
+
+TEST(Agreement, FastKernelMatchesSlowReferenceOnSlantedAndNoisyRowsOfEveryWidth) {
+  std::mt19937 rng(17);
+  for (int w = 1; w <= 101; ++w) {
+    for (int channels : {1, 3, 4}) {
+      cv::Mat color, disp;
+      slantedNoisyScene(rng, w, 3, channels, color, disp);
+      for (int margin : {0, 3}) {
+        const int out = w - 2 * margin;
+        if (out < 1) continue;
+        for (Filter filter : {Filter::Linear, Filter::Nearest, Filter::Cubic}) {
+          for (double k : {-0.5, 0.0, 1.0}) {
+            ReprojectSettings s;
+            s.filter = filter;
+            s.fill = margin == 0 ? HoleFill::Stretch : HoleFill::Mirror;
+            const EyeResult fast = test::reprojectOne(color, disp, test::disparityEncoding(), {}, k, out, s);
+            cv::Mat refClasses;
+            const cv::Mat ref = test::referenceReproject(color, disp, test::disparityEncoding(), {}, k,
+                                                         out, s.fill, filter, &refClasses);
+            ASSERT_EQ(cv::countNonZero(fast.pixelClass != refClasses), 0)
+                << "width " << w << ", " << channels << " channels, margin " << margin << ", k " << k;
+            ASSERT_LT(cv::norm(fast.color, ref, cv::NORM_INF), 1e-4)
+                << "width " << w << ", " << channels << " channels, margin " << margin << ", filter "
+                << int(filter) << ", k " << k;
+          }
+        }
+      }
+    }
+  }
+}
+
 // Eyes computed together share scratch (and a mirrored pair shares source links): each eye
 // is bit-identical to the same eye computed alone, whatever its companions.
 TEST(Agreement, EachEyeIsTheSameWithAnyCompanions) {
