@@ -2,11 +2,13 @@
 // both eyes of a 1920x1080 RGBA float frame + float depth, linear filter, stretch fill,
 // against two cv::remap (INTER_LINEAR, same image) and a memcpy of the same bytes
 // (source color + depth into each eye's color + depth), at 1 and 2 threads. Every
-// contender writes into buffers it reuses across iterations, as a sequence conversion does,
-// and touches them once before timing (page faults are expensive on this VM).
+// contender allocates its outputs once, runs one untimed pass of exactly what it times (the
+// first touch of the pages: page faults are expensive on this VM, and warm caches and TLBs
+// for all alike), then times passes into the same buffers, as a sequence conversion does.
 // Run: build/tests/s3d_bench   (prints ratios after the table)
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <random>
@@ -136,11 +138,11 @@ void BM_MemcpySameBytes(benchmark::State& state) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
   const auto& f = frame();
   cv::Mat color[2], depth[2];
-  for (int e = 0; e < 2; ++e) {  // allocated and touched once
-    color[e] = cv::Mat::zeros(kH, kW, CV_32FC4);
-    depth[e] = cv::Mat::zeros(kH, kW, CV_32FC1);
+  for (int e = 0; e < 2; ++e) {  // allocated once, outside the timed loop
+    color[e].create(kH, kW, CV_32FC4);
+    depth[e].create(kH, kW, CV_32FC1);
   }
-  for (auto _ : state) {
+  auto copyFrame = [&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, kH, 16), [&](const tbb::blocked_range<int>& rows) {
       for (int y = rows.begin(); y < rows.end(); ++y)
         for (int e = 0; e < 2; ++e) {
@@ -148,27 +150,37 @@ void BM_MemcpySameBytes(benchmark::State& state) {
           std::memcpy(depth[e].ptr(y), f.depth.ptr(y), kW * 4);
         }
     }, tbb::simple_partitioner());
+  };
+  copyFrame();  // first touch of the pages, one untimed pass as the other contenders do
+  for (auto _ : state) {
+    copyFrame();
     benchmark::DoNotOptimize(color[0].data);
   }
 }
 
-BENCHMARK(BM_StereoBothEyes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_StereoBothEyesSlanted)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_TwoRemaps)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_MemcpySameBytes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// With repetitions, also the fastest one: other jobs on a shared machine only ever add time,
+// so on a loaded machine the minima compare the contenders more fairly than the medians.
+double fastest(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
+
+BENCHMARK(BM_StereoBothEyes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_StereoBothEyesSlanted)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_TwoRemaps)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_MemcpySameBytes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 
 // Remembers each run's real time so that main() can print the ratios of the same run: the
 // median when repetitions give one (also with --benchmark_report_aggregates_only, which
 // reports no single runs), else the run itself.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
-  std::map<std::string, double> ms;
+  std::map<std::string, double> ms, minMs;  // minMs: only with repetitions
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
       const std::string name = r.run_name.str();
       if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
         ms[name] = r.GetAdjustedRealTime();
         medians.insert(name);
+      } else if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "min") {
+        minMs[name] = r.GetAdjustedRealTime();
       } else if (r.run_type == Run::RT_Iteration && !medians.count(name)) {
         ms[name] = r.GetAdjustedRealTime();
       }
@@ -186,18 +198,23 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  auto get = [&](const std::string& n) {
-    for (const auto& [name, t] : reporter.ms)
+  auto getFrom = [](const std::map<std::string, double>& m, const std::string& n) {
+    for (const auto& [name, t] : m)
       if (name.rfind(n, 0) == 0) return t;
     return 0.0;
   };
-  for (int t : {1, 2}) {
-    const std::string s = "/" + std::to_string(t) + "/real_time";
-    const double stereo = get("BM_StereoBothEyes" + s), remap = get("BM_TwoRemaps" + s),
-                 copy = get("BM_MemcpySameBytes" + s);
-    if (stereo > 0 && remap > 0 && copy > 0)
-      std::printf("threads %d: stereo %.2f ms = %.2fx two remaps (%.2f ms), %.2fx memcpy (%.2f ms)\n",
-                  t, stereo, stereo / remap, remap, stereo / copy, copy);
+  auto get = [&](const std::string& n) { return getFrom(reporter.ms, n); };
+  for (const bool fastestRuns : {false, true}) {
+    for (int t : {1, 2}) {
+      const auto& m = fastestRuns ? reporter.minMs : reporter.ms;
+      const std::string s = "/" + std::to_string(t) + "/real_time";
+      const double stereo = getFrom(m, "BM_StereoBothEyes" + s), remap = getFrom(m, "BM_TwoRemaps" + s),
+                   copy = getFrom(m, "BM_MemcpySameBytes" + s);
+      if (stereo > 0 && remap > 0 && copy > 0)
+        std::printf("threads %d%s: stereo %.2f ms = %.2fx two remaps (%.2f ms), %.2fx memcpy (%.2f ms)\n",
+                    t, fastestRuns ? " (fastest repetitions)" : "", stereo, stereo / remap, remap,
+                    stereo / copy, copy);
+    }
   }
   const double s1 = get("BM_StereoBothEyes/1/"), s2 = get("BM_StereoBothEyes/2/");
   if (s1 > 0 && s2 > 0) std::printf("stereo scaling 1 -> 2 threads: %.2fx\n", s1 / s2);
