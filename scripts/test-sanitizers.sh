@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds the tests and the s3d binary with AddressSanitizer + UndefinedBehaviorSanitizer
 # (-DS3D_SANITIZE=ON, -O1 -g with asserts on) into build-asan/ and runs them through ctest.
+# The build is clang's, with the libFuzzer targets of fuzz/ (-DS3D_FUZZ=ON) in the same folder
+# and the same compile: ctest replays their corpora, scripts/fuzz.sh then fuzzes for a while.
 # Every sanitizer report, also one from an s3d child process whose stderr a test captures (or
 # whose failing exit code a test expects), is written to build-asan/sanitizer-logs/: any file
 # there fails the run, whatever ctest said. Third-party findings are suppressed in
@@ -15,6 +17,7 @@ build=build-asan
 logs=$root/$build/sanitizer-logs
 
 bash scripts/deps.sh
+bash scripts/deps-fuzz.sh
 
 # Set before the build too: gtest_discover_tests runs each test binary after linking it.
 # detect_stack_use_after_return finds returned stack addresses; abort_on_error=0 keeps the
@@ -26,11 +29,15 @@ export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:exitcode=23:\
 suppressions=$root/scripts/ubsan.supp:log_path=$logs/ubsan"
 
-cmake -S . -B "$build" -G Ninja -DS3D_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g"
+# A folder configured with another compiler (this build was gcc's before) cannot be switched.
+if [ -f "$build/CMakeCache.txt" ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++' "$build/CMakeCache.txt"; then
+  rm -rf "$build"
+fi
+CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DS3D_SANITIZE=ON -DS3D_FUZZ=ON \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g"
 rm -rf "$logs"
 mkdir -p "$logs"
-targets=(s3d_stereo_tests s3d_io_tests s3d_render_tests)
+targets=(s3d_stereo_tests s3d_io_tests s3d_render_tests fuzz_clip_parser fuzz_depth_decode fuzz_reproject)
 if grep -q '^s3d_cli_tests:' <(cmake --build "$build" --target help); then
   targets+=(s3d s3d_cli_tests)
 fi
