@@ -64,8 +64,11 @@ inline float inverseDepth(float v, int x, float rayY2, float gl, const Linear01&
 template <DepthKind Kind, bool Flags>
 void decodeMetric(const ParallaxRow& out, const float* depth, int n, int y, int srcWidth,
                   int srcHeight, const DepthEncoding& enc, const StereoRig& rig) {
-  const float fb = float(rig.focalPx * rig.interaxial);
-  const float invZc = float(1.0 / rig.convergence);
+  // Both factors kept finite: f*b can overflow a float and 1/z_c is inf for a denormal z_c,
+  // and 0 * inf (b = 0 or z = z_c) would be a NaN parallax. Finite factors give a finite or
+  // infinite product, which the separation bound below makes finite.
+  const float fb = float(std::min(rig.focalPx * rig.interaxial, double(FLT_MAX)));
+  const float invZc = float(std::min(1.0 / rig.convergence, double(FLT_MAX)));
   const float invF = float(1.0 / rig.focalPx);
   const float cx = 0.5f * float(srcWidth);
   const float ry = (float(y) + 0.5f - 0.5f * float(srcHeight)) * invF;

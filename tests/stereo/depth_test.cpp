@@ -198,5 +198,39 @@ TEST(DepthDecode, WithoutFlagsIsBitIdenticalToWithFlags) {
   }
 }
 
+// Found by fuzz/fuzz_depth_decode: f*b overflowing a float (inf) times a zero 1/z_c - 1/z, or a
+// zero interaxial times the inf of 1/z_c for a denormal z_c, was 0 * inf = NaN parallax. Both
+// rigs pass the command line's checks (finite > 0 focal, finite >= 0 interaxial, z_c > 0).
+TEST(DepthDecode, OverflowingRigFactorsGiveFiniteParallax) {
+  const float inf = std::numeric_limits<float>::infinity();
+  StereoRig huge;  // f*b = 1e600: inf as a float; z_c = z_min = 1e300: 1/z_c = 1/z_min = 0
+  huge.focalPx = 1e300;
+  huge.interaxial = 1e300;
+  huge.convergence = 1e300;
+  huge.zMin = 1e300;
+  StereoRig flat;  // b = 0 with 1/z_c = inf
+  flat.focalPx = 1e-38;
+  flat.interaxial = 0;
+  flat.convergence = 8e-40;
+  for (const StereoRig& rig : {huge, flat}) {
+    for (const DepthKind kind : {DepthKind::Z, DepthKind::Distance, DepthKind::ZBuffer, DepthKind::Inverse}) {
+      DepthEncoding enc;
+      enc.kind = kind;
+      const std::vector<float> values = {0.f, 0.5f, 1.f, 10.f, 1e30f, inf, std::nanf(""), 1e-40f};
+      for (const bool withFlags : {false, true}) {  // the z kind has a vectorized path without
+        const int n = int(values.size());
+        std::vector<float> d(n), key(n), z(n);
+        std::vector<uint8_t> flags(n);
+        decodeDepthRow({d.data(), key.data(), z.data(), withFlags ? flags.data() : nullptr}, values.data(), n, 0, n,
+                       1, enc, rig);
+        for (int i = 0; i < n; ++i) {
+          EXPECT_TRUE(std::isfinite(d[size_t(i)])) << "kind " << int(kind) << " value " << values[size_t(i)];
+          EXPECT_LE(std::fabs(d[size_t(i)]), 1e7f);
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace s3d
