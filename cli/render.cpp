@@ -17,6 +17,7 @@
 #include "cli/stereo_options.h"
 #include "io/sequence.h"
 #include "render/frame/render_frame.h"
+#include "render/probe/probe_cache.h"
 #include "render/scene/clip_parser.h"
 #include "stereo/reproject.h"
 
@@ -31,6 +32,7 @@ struct RenderOptions {
   bool stereo = false;
   bool quiet = false;
   std::optional<int> threads;
+  std::string probeCache = defaultProbeCacheDir().string();  // empty: no cache
 };
 
 std::vector<int> framesToRender(const RenderOptions& o, const Scene& scene) {
@@ -57,14 +59,27 @@ int runRender(const RenderOptions& o) {
   const std::vector<int> frames = framesToRender(o, scene);
   const SceneMeshes meshes = buildMeshes(scene);
   const std::filesystem::path dir(o.outputDir);
+  ProbeField probes;
+  FrameSettings settings = o.frame;
+  if (scene.probes.enabled) {
+    BakeStats bake;
+    probes = loadOrBakeProbeField(scene, meshes, o.probeCache, &bake);
+    settings.probes = &probes;
+    if (!o.quiet) {
+      if (bake.fromCache)
+        std::printf("probes: loaded from the cache in %.0f ms (%zu invalid replaced)\n", bake.ms, bake.invalid);
+      else
+        std::printf("probes: %zu cubemaps captured in %.0f ms (%zu invalid replaced)\n", bake.captured, bake.ms, bake.invalid);
+    }
+  }
 
   AdaptationState adaptation;
   RenderedFrame rf;
   std::vector<EyeResult> synth;
   for (int frame : frames) {
     const auto start = std::chrono::steady_clock::now();
-    renderFrame(rf, scene, meshes, frame, o.frame, adaptation);
-    writeRenderedFrame(dir, rf, scene, o.frame);
+    renderFrame(rf, scene, meshes, frame, settings, adaptation);
+    writeRenderedFrame(dir, rf, scene, settings);
     double stereoMs = 0;
     if (o.stereo) stereoMs = writeSynthesizedEyes(dir / "synth", rf, scene, synth);
     if (!o.quiet) {
@@ -106,6 +121,11 @@ Command addRenderCommand(CLI::App& root) {
   addEnumOption(*app, "--hdr-format", f.format, formats, "Render target format (default 16f)");
   app->add_flag("--no-preexpose", [&f](std::int64_t) { f.preExpose = false; },
                 "Store radiance unscaled (no pre-exposure by the previous frame's luminance)");
+  addEnumOption(*app, "--probe-lookup", f.probeLookup,
+                {{"object", ProbeLookup::Object}, {"vertex", ProbeLookup::Vertex}, {"pixel", ProbeLookup::Pixel}},
+                "Light-probe lookup per object at the mesh center (default, as shipped), per vertex or per pixel");
+  app->add_option("--probe-cache", o->probeCache, "Folder of the probe capture cache (default " + o->probeCache + ")");
+  app->add_flag("--no-probe-cache", [o](std::int64_t) { o->probeCache.clear(); }, "Capture the probes, neither reading nor writing the cache");
   app->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   app->add_flag("-q,--quiet", o->quiet, "No line per frame");
   return {app, [o] { return runRender(*o); }};

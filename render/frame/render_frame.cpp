@@ -28,6 +28,12 @@ void renderFrame(RenderedFrame& out, const Scene& scene, const SceneMeshes& mesh
   ViewSettings view;
   view.format = settings.format;
   view.raster = settings.raster;
+  if (settings.probes) {
+    prepareProbeFrame(out.probeFrame, *settings.probes, out.pose.items, settings.probeLookup, scene.probes.timeAveraging,
+                      out.probeHistory);
+    view.probes = settings.probes;
+    view.probeFrame = &out.probeFrame;
+  }
   view.preExposure = settings.preExpose ? preExposureScale(adaptation, exposure) : 1.0;
   renderView(out.center, scene, out.pose.items, cam, view);
 

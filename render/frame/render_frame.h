@@ -19,6 +19,8 @@ struct FrameSettings {
   HdrFormat format = HdrFormat::Half16;
   ExposureSettings exposure;   // preExposureKey is replaced by preExposureKeyFor(format)
   RasterSettings raster;
+  const ProbeField* probes = nullptr;  // the clip's baked probes (render/probe/probe_cache.h); null: sky model
+  ProbeLookup probeLookup = ProbeLookup::Object;
 };
 
 // The buffer value that pre-exposure puts the adapted luminance at: 1.0 for 7e3, whose
@@ -32,6 +34,8 @@ struct RenderedFrame {
   std::optional<RenderedView> left, right;  // with settings.truth
   Camera leftCamera, rightCamera;      // the true eyes' cameras (valid with truth)
   FrameExposure exposure;              // s_n, L^_n, k_n of this frame
+  ProbeFrame probeFrame;               // with probes: this frame's lookup data
+  ProbeHistory probeHistory;           // dynamic objects' probe lighting of the frames before (time averaging)
 };
 
 // The camera of the true eye at offset k (-0.5 left, +0.5 right) for a center camera: same

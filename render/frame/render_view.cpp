@@ -24,7 +24,9 @@ void renderView(RenderedView& out, const Scene& scene, std::span<const DrawItem>
   rasterize(out.gbuffer, out.scratch, cam, items, settings.raster);
   out.times.rasterMs = msSince(t);
   t = Clock::now();
-  shadeFrame(out.buffer, out.gbuffer, cam, scene);
+  if (settings.probes) computeProbeLighting(out.probeLighting, out.gbuffer, cam, scene, *settings.probes, *settings.probeFrame);
+  out.times.probeMs = msSince(t);
+  shadeFrame(out.buffer, out.gbuffer, cam, scene, settings.probes ? &out.probeLighting : nullptr);
   out.times.shadeMs = msSince(t);
   t = Clock::now();
   if (settings.preExposure != 1) out.buffer *= settings.preExposure;

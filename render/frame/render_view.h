@@ -8,6 +8,7 @@
 
 #include "render/camera/camera.h"
 #include "render/hdr/hdr_format.h"
+#include "render/probe/probe_lighting.h"
 #include "render/raster/gbuffer.h"
 #include "render/raster/rasterize.h"
 #include "render/scene/mesh.h"
@@ -19,10 +20,13 @@ struct ViewSettings {
   HdrFormat format = HdrFormat::Half16;  // the render target the radiance is stored in
   double preExposure = 1;                // s: the buffer holds s * radiance (finite, > 0)
   RasterSettings raster;
+  const ProbeField* probes = nullptr;      // light the view with these probes (null: the sky model)
+  const ProbeFrame* probeFrame = nullptr;  // this frame's lookup data; required with probes
 };
 
 struct ViewTimes {
   double rasterMs = 0, shadeMs = 0, storeMs = 0;
+  double probeMs = 0;  // probe lookup (within shadeMs)
 };
 
 struct RenderedView {
@@ -30,6 +34,7 @@ struct RenderedView {
   cv::Mat buffer;   // CV_32FC3: what the render target holds, s * radiance after encode/decode
   ViewTimes times;
   RasterScratch scratch;  // the rasterizer's working memory, kept from frame to frame
+  ProbeLighting probeLighting;  // with probes: the planes the shading read
 };
 
 // Renders `items` as seen by `cam` into `out`, reusing out's planes when their size is

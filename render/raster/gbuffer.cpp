@@ -14,6 +14,7 @@ void allocateGBuffer(GBuffer& g, const Camera& cam) {
   g.uv.create(size, CV_32FC2);
   g.objectId.create(size, CV_32S);
   g.materialId.create(size, CV_32S);
+  g.triangle.create(size, CV_32S);
 }
 
 }  // namespace s3d

@@ -17,6 +17,7 @@ struct GBuffer {
   cv::Mat uv;          // CV_32FC2 surface coordinates, metres
   cv::Mat objectId;    // CV_32S DrawItem::objectId; 0 = sky
   cv::Mat materialId;  // CV_32S DrawItem::materialId
+  cv::Mat triangle;    // CV_32S index of the triangle in its draw item's mesh (per-vertex probe lookup); 0 for sky
 };
 
 // (Re)allocates every plane of g to the camera's full size. Planes that already have the

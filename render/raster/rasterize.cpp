@@ -31,7 +31,7 @@ namespace {
 enum AttrSlot { kNormal = 0, kPosition = 3, kUv = 6, kAttrCount = 8 };
 struct TriAttrs {
   alignas(16) float v[3][kAttrCount];
-  int32_t objectId = 0, materialId = 0;
+  int32_t objectId = 0, materialId = 0, triangle = 0;
 };
 
 // One chunk's set-up triangles (binned) and, index for index, their attributes.
@@ -134,7 +134,7 @@ struct FrameSetup {
 
 // Screen-maps, sets up and appends one clip-space triangle (all planes satisfied).
 void emitTriangle(Chunk& chunk, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, const DrawItem& item,
-                  const FrameSetup& f) {
+                  int32_t triangle, const FrameSetup& f) {
   const ClipVertex* v[3] = {&a, &b, &c};
   cv::Vec2d p[3];
   double invW[3];
@@ -157,12 +157,13 @@ void emitTriangle(Chunk& chunk, const ClipVertex& a, const ClipVertex& b, const 
   }
   at.objectId = int32_t(item.objectId);
   at.materialId = int32_t(item.materialId);
+  at.triangle = triangle;
   chunk.raster->tris.push_back(t);
   chunk.attrs->push_back(at);
 }
 
 // Rejects, clips and sets up one input triangle.
-void setupInputTriangle(Chunk& chunk, const ClipVertex v[3], const DrawItem& item, const FrameSetup& f) {
+void setupInputTriangle(Chunk& chunk, const ClipVertex v[3], const DrawItem& item, int32_t triangle, const FrameSetup& f) {
   // Entirely outside one frustum plane (a half-space test, valid in clip space for any w),
   // behind the near plane or beyond the far plane: nothing to draw.
   auto allOut = [&](auto&& outside) { return outside(v[0]) && outside(v[1]) && outside(v[2]); };
@@ -172,12 +173,12 @@ void setupInputTriangle(Chunk& chunk, const ClipVertex v[3], const DrawItem& ite
       allOut([](const ClipVertex& u) { return u.y > u.w; }) || allOut([](const ClipVertex& u) { return u.y < -u.w; }))
     return;
   if (insideClipPlanes(v, f.planes)) {
-    emitTriangle(chunk, v[0], v[1], v[2], item, f);
+    emitTriangle(chunk, v[0], v[1], v[2], item, triangle, f);
     return;
   }
   ClipVertex poly[kMaxClipVertices];
   const int n = clipTriangle(poly, v, f.planes);
-  for (int i = 1; i + 1 < n; ++i) emitTriangle(chunk, poly[0], poly[i], poly[i + 1], item, f);
+  for (int i = 1; i + 1 < n; ++i) emitTriangle(chunk, poly[0], poly[i], poly[i + 1], item, triangle, f);
 }
 
 struct TileScratch {
@@ -217,6 +218,7 @@ void resolveTile(GBuffer& out, const cv::Rect& r, const TileScratch& s, std::spa
     float* uv = out.uv.ptr<float>(py);
     int32_t* objectId = out.objectId.ptr<int32_t>(py);
     int32_t* materialId = out.materialId.ptr<int32_t>(py);
+    int32_t* triangle = out.triangle.ptr<int32_t>(py);
     const uint32_t* ids = &s.id[size_t(py - r.y) * size_t(r.width)] - r.x;  // indexed by px
     for (int px = r.x; px < xEnd;) {
       const uint32_t id = ids[px];
@@ -227,7 +229,7 @@ void resolveTile(GBuffer& out, const cv::Rect& r, const TileScratch& s, std::spa
           depth[px] = inf;
           for (int k = 0; k < 3; ++k) normal[3 * px + k] = position[3 * px + k] = 0;
           uv[2 * px] = uv[2 * px + 1] = 0;
-          objectId[px] = materialId[px] = 0;
+          objectId[px] = materialId[px] = triangle[px] = 0;
         }
         continue;
       }
@@ -268,6 +270,7 @@ void resolveTile(GBuffer& out, const cv::Rect& r, const TileScratch& s, std::spa
         _mm_storeh_pi(reinterpret_cast<__m64*>(uv + 2 * px), hi);
         objectId[px] = a.objectId;
         materialId[px] = a.materialId;
+        triangle[px] = a.triangle;
         for (int i = 0; i < 3; ++i) e[i] += stepX[i];
       }
     }
@@ -327,7 +330,7 @@ void rasterize(GBuffer& out, RasterScratch& scratch, const Camera& cam, std::spa
       const uint32_t* idx = &items[item].mesh->indices[3 * (g - triBase[item])];
       const std::vector<ClipVertex>& vs = verts[item];
       const ClipVertex v[3] = {vs[idx[0]], vs[idx[1]], vs[idx[2]]};
-      setupInputTriangle(ch, v, items[item], f);
+      setupInputTriangle(ch, v, items[item], int32_t(g - triBase[item]), f);
     }
     binChunk(*ch.raster, grid);
   });

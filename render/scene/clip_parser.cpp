@@ -30,8 +30,10 @@
 //     transform: { translate? ([0,0,0]), rotate?, scale? (1 or [x, y, z]) }
 //       rotate:  { yaw?, pitch?, roll? } | { axis, angle }
 //     animation: { follow: spline, speed: >= 0, start? (0), lateral? (0) }
+//   probes?:  light probes and irradiance volumes: see render/probe/probe_clip.cpp
 #include "render/scene/clip_parser.h"
 
+#include "render/probe/probe_clip.h"
 #include "render/scene/spline.h"
 
 #include <cmath>
@@ -39,6 +41,24 @@
 #include <sstream>
 
 namespace s3d {
+
+void parseRotate(const clipjson::JsonNode& r, Transform& t) {
+  using namespace clipjson;
+  expectObject(r, {"yaw", "pitch", "roll", "axis", "angle"});
+  const bool euler = r.value->contains("yaw") || r.value->contains("pitch") || r.value->contains("roll");
+  const bool axis = r.value->contains("axis") || r.value->contains("angle");
+  if (euler && axis) clipFail(r, "give either yaw/pitch/roll or axis/angle, not both");
+  if (axis) {
+    t.axisAngle = true;
+    t.axis = cv::normalize(nonZeroVec3(child(r, "axis")));
+    t.angleDeg = number(child(r, "angle"));
+  } else {
+    t.yawDeg = optionalNumber(r, "yaw", 0);
+    t.pitchDeg = optionalNumber(r, "pitch", 0);
+    t.rollDeg = optionalNumber(r, "roll", 0);
+  }
+}
+
 namespace {
 
 using namespace clipjson;
@@ -226,21 +246,7 @@ Transform parseTransform(const JsonNode& n) {
   expectObject(n, keysOf({"translate", "rotate", "scale"}));
   Transform t;
   if (const auto tr = optionalChild(n, "translate")) t.translate = vec3(*tr);
-  if (const auto r = optionalChild(n, "rotate")) {
-    expectObject(*r, keysOf({"yaw", "pitch", "roll", "axis", "angle"}));
-    const bool euler = r->value->contains("yaw") || r->value->contains("pitch") || r->value->contains("roll");
-    const bool axis = r->value->contains("axis") || r->value->contains("angle");
-    if (euler && axis) clipFail(*r, "give either yaw/pitch/roll or axis/angle, not both");
-    if (axis) {
-      t.axisAngle = true;
-      t.axis = cv::normalize(nonZeroVec3(child(*r, "axis")));
-      t.angleDeg = number(child(*r, "angle"));
-    } else {
-      t.yawDeg = optionalNumber(*r, "yaw", 0);
-      t.pitchDeg = optionalNumber(*r, "pitch", 0);
-      t.rollDeg = optionalNumber(*r, "roll", 0);
-    }
-  }
+  if (const auto r = optionalChild(n, "rotate")) parseRotate(*r, t);
   if (const auto s = optionalChild(n, "scale")) {
     if (s->value->is_number()) {
       const double k = positive(*s);
@@ -360,7 +366,7 @@ Scene parseClip(std::string_view json, const std::string& fileName) {
   const nlohmann::json doc = parseJsonText(json, fileName);
   const JsonNode root{&doc, "", &fileName};
   expectObject(root, keysOf({"description", "frames", "render", "camera", "sun", "sky", "stereo", "materials",
-                             "splines", "instances"}));
+                             "splines", "instances", "probes"}));
   Scene scene;
   scene.fileName = fileName;
   if (const auto d = optionalChild(root, "description")) scene.description = nonEmptyString(*d);
@@ -410,6 +416,7 @@ Scene parseClip(std::string_view json, const std::string& fileName) {
   checkUniqueNames(instances, scene.instances);
 
   scene.camera = parseCamera(child(root, "camera"), scene, curves);
+  if (const auto p = optionalChild(root, "probes")) scene.probes = parseProbeScene(*p);
   return scene;
 }
 

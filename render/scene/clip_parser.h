@@ -22,4 +22,8 @@ Scene loadClip(const std::filesystem::path& path);
 // stays on it for the whole frame range. Throws ClipError on the first problem.
 Scene parseClip(std::string_view json, const std::string& fileName);
 
+// A transform's `rotate` object ({ yaw?, pitch?, roll? } | { axis, angle }) into t; also used by
+// the probe volumes' boxes (render/probe/probe_clip.cpp).
+void parseRotate(const clipjson::JsonNode& rotate, Transform& t);
+
 }  // namespace s3d

@@ -9,6 +9,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "render/probe/probe_desc.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -220,6 +222,7 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<Spline> splines;
   std::vector<SceneInstance> instances;
+  ProbeScene probes;  // light probes and irradiance volumes (render/probe/); off unless the clip has them
 };
 
 }  // namespace s3d

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "render/probe/probe_lighting.h"
 #include "render/raster/tile_grid.h"
 #include "render/scene/texture.h"
 
@@ -81,7 +82,7 @@ std::vector<MaterialConsts> materialConsts(const Scene& scene) {
 
 cv::Vec3f pixelRayDirection(const Camera& cam, int px, int py) { return rayDirection(rayFrame(cam), px, py); }
 
-void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Scene& scene) {
+void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Scene& scene, const ProbeLighting* probes) {
   radiance.create(g.depth.size(), CV_32FC3);
   const RayFrame rays = rayFrame(cam);
   const std::vector<MaterialConsts> materials = materialConsts(scene);
@@ -110,6 +111,9 @@ void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Sc
       const int* object = g.objectId.ptr<int>(y);
       const int* material = g.materialId.ptr<int>(y);
       V3* out = radiance.ptr<V3>(y);
+      const V3* probeIrr = probes ? probes->irradiance.ptr<V3>(y) : nullptr;
+      const float* probeSun = probes ? probes->sunWeight.ptr<float>(y) : nullptr;
+      const V3* probeRefl = probes ? probes->reflection.ptr<V3>(y) : nullptr;
       // Per row, not per tile: a pixel's value must not depend on where its tile starts.
       const V3 rowRay = rayForward + (rayY0 - float(y) * invF) * rayUp;
       for (int x = tile.x; x < tile.x + tile.width; ++x) {
@@ -137,7 +141,7 @@ void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Sc
         const float nDotL = std::max(dot(n, toSun), 0.0f);
         const float up = std::clamp(0.5f + 0.5f * n.z, 0.0f, 1.0f);
         const V3 skyE = piI * (up * (horizon + std::max(n.z, 0.0f) * skyDelta) + (1.0f - up) * ground);
-        const V3 irr = nDotL * sunE + skyE;
+        const V3 irr = probeIrr ? (probeSun[x] * nDotL) * sunE + probeIrr[x] : nDotL * sunE + skyE;
         V3 c{albedo.x * irr.x * invPi, albedo.y * irr.y * invPi, albedo.z * irr.z * invPi};
         if (mc.specular || mc.reflective) {
           const V3 toEye = (1.0f / eyeDist) * e;
@@ -150,7 +154,8 @@ void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Sc
           }
           if (mc.reflective) {
             const float rz = 2.0f * dot(n, toEye) * n.z - toEye.z;  // the mirror ray's z: all the sky needs
-            c = (1.0f - m.reflective) * c + m.reflective * (skyBase + std::clamp(rz, 0.0f, 1.0f) * skySlope);
+            const V3 env = probeRefl ? probeRefl[x] : skyBase + std::clamp(rz, 0.0f, 1.0f) * skySlope;
+            c = (1.0f - m.reflective) * c + m.reflective * env;
           }
         }
         out[x] = c + mc.emissive;

@@ -17,12 +17,18 @@
 
 namespace s3d {
 
+struct ProbeLighting;  // render/probe/probe_lighting.h
+
 // Radiance of every pixel of g as seen by cam (the camera g was rasterized with), written
 // to `radiance` (CV_32FC3, (re)allocated to g's size; RGB linear, scene units of the sun and
 // sky). Tiles in parallel; each pixel depends only on its own G-buffer values, so the result
 // is bit-identical for any thread count. Materials are indexed by the G-buffer's materialId
 // (an id past the scene's materials is a broken contract: assert).
-void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Scene& scene);
+// With `probes` (planes of g's size), the probes' irradiance replaces the sky's, the sun's direct
+// light is scaled by probes->sunWeight (0 where the probes carry it) and mirror reflections
+// show probes->reflection (the environment map of the volume the pixel is in).
+void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Scene& scene,
+                const ProbeLighting* probes = nullptr);
 
 // The world direction of the ray through pixel center (px + 0.5, py + 0.5) of cam (unit).
 cv::Vec3f pixelRayDirection(const Camera& cam, int px, int py);
