@@ -4,6 +4,7 @@
 #include "render/probe/capture.h"
 #include "render/probe/probe_cache.h"
 #include "render/probe/probe_lighting.h"
+#include "render/probe/sh_window.h"
 #include "render/probe/volume_grid.h"
 #include "render/scene/clip_parser.h"
 
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <unistd.h>
 
 namespace s3d {
@@ -33,10 +35,12 @@ json blockClip() {
     "instances": [
       {"name": "ground", "primitive": {"type": "plane", "size": [40, 40]}, "material": "grey"},
       {"name": "block", "primitive": {"type": "box", "size": [2, 2, 2]}, "material": "grey", "transform": {"translate": [0, 0, 1]}},
-      {"name": "car", "primitive": {"type": "car"}, "material": "paint", "animation": {"follow": "loop", "speed": 10}}
+      {"name": "car", "primitive": {"type": "car"}, "material": "paint", "animation": {"follow": "loop", "speed": 10, "start": 4}}
     ],
     "probes": {"faceSize": 8, "timeAveraging": 0.5,
-               "volumes": [{"name": "v", "center": [0, 0, 1.2], "size": [4, 4, 2], "probes": [3, 3, 3], "fade": 0.5}]}
+               "volumes": [{"name": "v", "center": [0, 0, 1.2], "size": [4, 4, 2], "probes": [3, 3, 3], "fade": 0.5},
+                           {"name": "road", "center": [0, -6, 1], "size": [10, 4, 2], "probes": [4, 2, 2], "fade": 1,
+                            "environment": "v"}]}
   })");
 }
 
@@ -99,7 +103,7 @@ TEST(ProbeCapture, ProbeInsideABoxSeesBackFacesAndNoSun) {
   ProbeCapture cap;
   CaptureScratch scratch;
   captureProbe(cap, scratch, b.scene, items, {0, 0, 1}, {8, 0.05, 500});
-  EXPECT_GT(cap.backFaceShare, 0.99);
+  EXPECT_GT(cap.backFaceShare, 0.8);  // 5 of 6 faces: looking down it sees the ground through the box's bottom
   EXPECT_EQ(cap.sunVisibility, 0);
   captureProbe(cap, scratch, b.scene, items, {5, -5, 1}, {8, 0.05, 500});  // outside, on the sun's side
   EXPECT_LT(cap.backFaceShare, 0.01);
@@ -111,7 +115,7 @@ TEST(ProbeBake, ProbesInsideTheBlockAreInvalidAndReplacedFromNeighbours) {
   const ProbeVolumeDesc& v = b.field.volumes[0];
   const BakedVolume& bv = b.field.baked[0];
   EXPECT_EQ(b.stats.invalid, 2u);
-  EXPECT_EQ(b.stats.captured, 27u + 1u);  // the probes and the volume's environment
+  EXPECT_EQ(b.stats.captured, 27u + 1u + 16u);  // the probes and one environment (shared by "road")
   for (int z = 0; z < 3; ++z)
     for (int y = 0; y < 3; ++y)
       for (int x = 0; x < 3; ++x) EXPECT_EQ(bv.valid[probeIndex(v, x, y, z)], !(x == 1 && y == 1 && z < 2)) << x << y << z;
@@ -129,12 +133,12 @@ TEST(ProbeBake, SunIsPackedWithItsVisibilityAtTheProbe) {
   const ProbeVolumeDesc& v = b.field.volumes[0];
   const BakedVolume& bv = b.field.baked[0];
   const std::size_t shadowed = probeIndex(v, 1, 2, 0), lit = probeIndex(v, 0, 0, 2);  // behind the block / above it
-  EXPECT_EQ(bv.sunVisibility[shadowed], 0);
+  EXPECT_LT(bv.sunVisibility[shadowed], 0.5);  // the block's top edge is near its sun ray: partly hidden
   EXPECT_EQ(bv.sunVisibility[lit], 1);
   const cv::Vec3f toSun(cv::normalize(b.scene.sun.direction));
   auto sunPart = [&](std::size_t i) { return shEvaluate(bv.sh[1][i], toSun)[0] - shEvaluate(bv.sh[0][i], toSun)[0]; };
-  EXPECT_NEAR(sunPart(shadowed), 0, 1e-4);
   EXPECT_GT(sunPart(lit), 0.9 * b.scene.sun.intensity);  // ~17/16 E_perp after deringing
+  EXPECT_NEAR(sunPart(shadowed), bv.sunVisibility[shadowed] * sunPart(lit), 0.1 * sunPart(lit));
   for (int s = 0; s < 2; ++s)
     for (const Sh9& sh : bv.sh[s]) EXPECT_GE(shMinimum(sh)[0], -1e-4);  // deringed
 }
@@ -151,7 +155,7 @@ TEST(ProbeCache, SecondRenderLoadsInsteadOfCapturing) {
   BakeStats first, second;
   const ProbeField a = loadOrBakeProbeField(b.scene, b.meshes, dir, &first);
   EXPECT_FALSE(first.fromCache);
-  EXPECT_EQ(first.captured, 28u);
+  EXPECT_EQ(first.captured, 44u);
   const ProbeField c = loadOrBakeProbeField(b.scene, b.meshes, dir, &second);
   EXPECT_TRUE(second.fromCache);
   EXPECT_EQ(second.captured, 0u);
@@ -239,6 +243,7 @@ TEST(ProbeLighting, ObjectLookupIsOneShPerObjectAtItsMeshCenter) {
   }
   const RenderedFrame later = renderWithProbes(ProbeLookup::Object, 3);
   const std::size_t car = 2;
+  ASSERT_GT(volumeFadeWeight(b.field.volumes[1], meshCenterWorld(later.pose.items[car])), 0);
   const Sh9 now = lookupProbeField(b.field, meshCenterWorld(later.pose.items[car]), ProbeSet::WithSun);
   EXPECT_FALSE(sameBits(later.probeFrame.objectSh[car], now));  // averaged with the frames before
 }
