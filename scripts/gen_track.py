@@ -181,7 +181,8 @@ for name, mat, s0, lat, v in cars:
     instances.append({"name": name, "primitive": {"type": "car", "length": 4.4, "width": 1.9, "height": 1.3, "wheelRadius": 0.34},
                       "material": mat, "animation": {"follow": "track", "speed": v, "start": s0, "lateral": lat}})
 
-# Light probes: irradiance volumes along the track (boxes rotated to the track's heading).
+# Light probes: irradiance volumes along the track (boxes rotated to the track's heading). Boxes on
+# the ground reach 0.2 m below it with no fade on z, so the road has the volume's full weight.
 def track_box(name, s0, lateral, z, size, probes, fade, **extra):
     x, y, tx, ty = at(s0)
     v = {"name": name, "center": r3((x + lateral * ty, y - lateral * tx, z)), "size": r3(size),
@@ -199,17 +200,17 @@ probes = {
   "timeAveraging": 0.5,
   "volumes": [
     # The start straight where the chase camera drives: a box rotated to the track.
-    track_box("start_straight", 45.0, 0.0, 4.0, (30, 100, 8), [6, 16, 2], (4, 10, 2)),
+    track_box("start_straight", 45.0, 0.0, 3.9, (30, 100, 8.2), [6, 16, 2], (4, 10, 0)),
     # Under and around the overpass deck (overlaps the start straight's end).
-    track_box("overpass", S_OVER, 0.0, 3.0, (18, 16, 6), [4, 5, 2], (2, 3, 1)),
+    track_box("overpass", S_OVER, 0.0, 2.9, (18, 16, 6.2), [4, 5, 2], (2, 3, 0)),
     # A 2D volume: one slice of probes at wheel height in front of the grandstand.
-    track_box("grandstand_front", 30.0, -11.0, 1.2, (6, 60, 2.4), [3, 10, 1], (1.5, 5, 0), environment="start_straight"),
+    track_box("grandstand_front", 30.0, -11.0, 1.1, (6, 60, 2.6), [3, 10, 1], (1.5, 5, 0), environment="start_straight"),
     # A single-point volume by a grandstand post.
-    {"name": "post", "center": r3((post[0], post[1], 1.5)), "size": [4, 4, 3], "probes": [1, 1, 1], "fade": 1.5,
+    {"name": "post", "center": r3((post[0], post[1], 1.4)), "size": [4, 4, 3.2], "probes": [1, 1, 1], "fade": [1.5, 1.5, 0],
      "environment": "start_straight"},
     # The tunnel: no sun inside, lamps as lighting overrides.
-    {"name": "tunnel", "center": r3((tunnel_mid[0], tunnel_mid[1], 3.25)), "size": r3((18, tunnel_len + 4, 6.5)),
-     "rotate": {"yaw": round(tunnel_yaw, 3)}, "probes": [3, 9, 2], "fade": [1, 4, 1], "ambient": [0.05, 0.045, 0.035],
+    {"name": "tunnel", "center": r3((tunnel_mid[0], tunnel_mid[1], 3.15)), "size": r3((18, tunnel_len + 4, 6.7)),
+     "rotate": {"yaw": round(tunnel_yaw, 3)}, "probes": [3, 9, 2], "fade": [1, 4, 0], "ambient": [0.05, 0.045, 0.035],
      "lights": [{"direction": [0, 0, -1], "color": [1.0, 0.85, 0.6], "intensity": 0.6}]},
   ],
 }

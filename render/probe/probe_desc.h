@@ -24,7 +24,7 @@ struct ProbeVolumeDesc {
   cv::Vec3d center{0, 0, 0};     // world, metres
   cv::Matx33d rotation = cv::Matx33d::eye();  // local box axes -> world (as an instance's rotate)
   cv::Vec3d size{1, 1, 1};       // the outer box (fade reaches 0 on it), metres, > 0
-  cv::Vec3i probes{2, 2, 2};     // per local axis, >= 1; probes sit on cell corners spanning the box
+  cv::Vec3i probes{2, 2, 2};     // per local axis, >= 1; probes sit at the cell centers of the box
                                  // (1 = one slice at the box's middle on that axis)
   cv::Vec3d fade{0, 0, 0};       // metres per axis from the outer box in to the inner box (weight 1), <= size/2
   cv::Vec3f ambient{0, 0, 0};    // override: constant radiance added inside this volume

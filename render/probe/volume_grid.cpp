@@ -14,8 +14,7 @@ struct AxisSample {
 
 AxisSample axisSample(double local, int n) {
   if (n == 1) return {0, 0, 0.0f};
-  const double u = std::clamp(0.5 * (local + 1), 0.0, 1.0);  // NaN-free for finite input
-  const double g = u * (n - 1);
+  const double g = std::clamp(0.5 * (local + 1) * n - 0.5, 0.0, double(n - 1));  // NaN-free for finite input
   const int i0 = std::min(int(std::floor(g)), n - 2);
   return {i0, i0 + 1, float(g - i0)};
 }
@@ -30,7 +29,7 @@ cv::Vec3d volumeLocal(const ProbeVolumeDesc& v, const cv::Vec3d& world) {
 cv::Vec3d probePosition(const ProbeVolumeDesc& v, int x, int y, int z) {
   const int idx[3] = {x, y, z};
   cv::Vec3d local;
-  for (int a = 0; a < 3; ++a) local[a] = v.probes[a] == 1 ? 0.0 : -1 + 2.0 * idx[a] / (v.probes[a] - 1);
+  for (int a = 0; a < 3; ++a) local[a] = -1 + 2.0 * (idx[a] + 0.5) / v.probes[a];
   const cv::Vec3d box(0.5 * local[0] * v.size[0], 0.5 * local[1] * v.size[1], 0.5 * local[2] * v.size[2]);
   return v.center + v.rotation * box;
 }

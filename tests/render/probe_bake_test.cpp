@@ -38,7 +38,7 @@ json blockClip() {
       {"name": "car", "primitive": {"type": "car"}, "material": "paint", "animation": {"follow": "loop", "speed": 10, "start": 4}}
     ],
     "probes": {"faceSize": 8, "timeAveraging": 0.5,
-               "volumes": [{"name": "v", "center": [0, 0, 1.2], "size": [4, 4, 2], "probes": [3, 3, 3], "fade": 0.5},
+               "volumes": [{"name": "v", "center": [0, 0, 1.5], "size": [4, 4, 3.3], "probes": [3, 3, 3], "fade": 0.5},
                            {"name": "road", "center": [0, -6, 1], "size": [10, 4, 2], "probes": [4, 2, 2], "fade": 1,
                             "environment": "v"}]}
   })");

@@ -66,10 +66,19 @@ TEST(ProbeVolume, TrilinearIsLinearAlongEdgesAndInside) {
   // Trilinear interpolation reproduces any linear function inside the box.
   cv::RNG rng(3);
   for (int k = 0; k < 100; ++k) {
-    const cv::Vec3d local(rng.uniform(-5.0, 5.0), rng.uniform(-3.0, 3.0), rng.uniform(-2.0, 2.0));
+    // Inside the probe lattice (cell centers: +-3.75, +-2, +-1 for 4 x 3 x 2 probes in 10 x 6 x 4 m).
+    const cv::Vec3d local(rng.uniform(-3.75, 3.75), rng.uniform(-2.0, 2.0), rng.uniform(-1.0, 1.0));
     const cv::Vec3d p = v.center + v.rotation * local;
     EXPECT_NEAR(trilinearProbes(v, sh, p).c[0][0], g.dot(p), 1e-4);
   }
+}
+
+TEST(ProbeVolume, ProbesSitAtCellCenters) {
+  const ProbeVolumeDesc v = rotatedVolume({4, 3, 1});
+  const cv::Vec3d l = volumeLocal(v, probePosition(v, 0, 2, 0));
+  EXPECT_NEAR(l[0], -0.75, 1e-12);  // cell 0 of 4: center at (0.5 / 4) of the axis
+  EXPECT_NEAR(l[1], 2.0 / 3, 1e-12);
+  EXPECT_NEAR(l[2], 0, 1e-12);
 }
 
 TEST(ProbeVolume, OutsideTheBoxClampsToTheNearestFace) {
@@ -99,7 +108,7 @@ TEST(ProbeVolume, OneDimensionalVolumeIsLinearAlongItsAxis) {
   const ProbeVolumeDesc v = rotatedVolume({5, 1, 1});
   const cv::Vec3d g(2.0, -1.0, 0.5);
   const std::vector<Sh9> sh = linearProbes(v, g);
-  for (double lx = -5; lx <= 5; lx += 0.5) {
+  for (double lx = -4; lx <= 4; lx += 0.5) {  // 5 probes in 10 m: at -4, -2, 0, 2, 4
     const cv::Vec3d axis = v.center + v.rotation * cv::Vec3d(lx, 0, 0);
     const cv::Vec3d off = v.center + v.rotation * cv::Vec3d(lx, 2.5, -1.5);
     EXPECT_NEAR(trilinearProbes(v, sh, off).c[0][0], g.dot(axis), 1e-4) << lx;
