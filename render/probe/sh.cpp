@@ -48,16 +48,24 @@ Sh9 shIrradianceFromRadiance(const Sh9& radiance) {
   return e;
 }
 
+// The hot loops (per pixel) use the 27 floats directly: cv::Vec's generic arithmetic is slow.
 cv::Vec3f shEvaluate(const Sh9& sh, const cv::Vec3f& n) {
   float y[kShCount];
   shBasis(y, n);
-  cv::Vec3f r(0, 0, 0);
-  for (int i = 0; i < kShCount; ++i) r += sh.c[i] * y[i];
-  return r;
+  const float* c = sh.c[0].val;
+  float r = 0, g = 0, b = 0;
+  for (int i = 0; i < kShCount; ++i) {
+    r += c[3 * i] * y[i];
+    g += c[3 * i + 1] * y[i];
+    b += c[3 * i + 2] * y[i];
+  }
+  return {r, g, b};
 }
 
 void shAccumulate(Sh9& acc, const Sh9& s, float w) {
-  for (int i = 0; i < kShCount; ++i) acc.c[i] += s.c[i] * w;
+  float* a = acc.c[0].val;
+  const float* b = s.c[0].val;
+  for (int i = 0; i < 3 * kShCount; ++i) a[i] += b[i] * w;
 }
 
 Sh9 shScaled(const Sh9& s, float w) {

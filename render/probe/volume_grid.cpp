@@ -19,10 +19,18 @@ AxisSample axisSample(double local, int n) {
   return {i0, i0 + 1, float(g - i0)};
 }
 
+// R^T (p - c): the point in the box's axes, metres (columns of R dotted, no temporary transpose).
+cv::Vec3d boxCoords(const ProbeVolumeDesc& v, const cv::Vec3d& world) {
+  const cv::Vec3d d = world - v.center;
+  const cv::Matx33d& R = v.rotation;
+  return {R(0, 0) * d[0] + R(1, 0) * d[1] + R(2, 0) * d[2], R(0, 1) * d[0] + R(1, 1) * d[1] + R(2, 1) * d[2],
+          R(0, 2) * d[0] + R(1, 2) * d[1] + R(2, 2) * d[2]};
+}
+
 }  // namespace
 
 cv::Vec3d volumeLocal(const ProbeVolumeDesc& v, const cv::Vec3d& world) {
-  const cv::Vec3d r = v.rotation.t() * (world - v.center);
+  const cv::Vec3d r = boxCoords(v, world);
   return {2 * r[0] / v.size[0], 2 * r[1] / v.size[1], 2 * r[2] / v.size[2]};
 }
 
@@ -48,7 +56,7 @@ ProbeCorners probeCorners(const ProbeVolumeDesc& v, const cv::Vec3d& world) {
 }
 
 float volumeFadeWeight(const ProbeVolumeDesc& v, const cv::Vec3d& world) {
-  const cv::Vec3d r = v.rotation.t() * (world - v.center);
+  const cv::Vec3d r = boxCoords(v, world);
   double w = 1;
   for (int a = 0; a < 3; ++a) {
     const double inside = 0.5 * v.size[a] - std::abs(r[a]);  // metres to the outer box
