@@ -211,7 +211,7 @@ probes = {
     # The tunnel: no sun inside, lamps as lighting overrides.
     {"name": "tunnel", "center": r3((tunnel_mid[0], tunnel_mid[1], 3.15)), "size": r3((18, tunnel_len + 4, 6.7)),
      "rotate": {"yaw": round(tunnel_yaw, 3)}, "probes": [3, 9, 2], "fade": [1, 4, 0], "ambient": [0.05, 0.045, 0.035],
-     "lights": [{"direction": [0, 0, -1], "color": [1.0, 0.85, 0.6], "intensity": 0.6}]},
+     "lights": [{"direction": [0, 0, 1], "color": [1.0, 0.85, 0.6], "intensity": 0.6}]},
   ],
 }
 

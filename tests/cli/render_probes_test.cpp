@@ -39,7 +39,9 @@ TEST_F(RenderProbes, EveryLookupModeRendersFiniteFramesThatDiffer) {
     cv::Mat rgb;
     cv::extractChannel(img.pixels, rgb, 0);
     EXPECT_TRUE(cv::checkRange(rgb)) << mode;
-    if (!previous.empty()) EXPECT_GT(cv::norm(rgb, previous, cv::NORM_L1), 0) << mode;
+    if (!previous.empty()) {
+      EXPECT_GT(cv::norm(rgb, previous, cv::NORM_L1), 0) << mode;
+    }
     previous = rgb;
   }
 }

@@ -270,3 +270,30 @@ TEST(ProbeLighting, SameBitsForAnyThreadCount) {
 
 }  // namespace
 }  // namespace s3d
+
+namespace s3d {
+namespace {
+
+TEST(ProbeBake, LightingOverridesAddTheirIrradianceInsideTheVolume) {
+  Scene scene = baked().scene;
+  scene.probes.dering = false;
+  ProbeVolumeDesc v;
+  v.ambient = {0.1f, 0.2f, 0.4f};
+  v.directional.push_back({cv::Vec3d(0, 0, -1), {1, 1, 1}, 2});
+  const Sh9 radiance = shConstant({0.5f, 0.5f, 0.5f});
+  const std::array<Sh9, 2> plain = probeIrradiance(radiance, scene, nullptr, 1);
+  const std::array<Sh9, 2> over = probeIrradiance(radiance, scene, &v, 1);
+  for (int s = 0; s < 2; ++s) {
+    // Facing up: the ambient's pi L and the downward light's back lobe 3/32 - 1/2 + 15/32 = 1/16 of 2.
+    const cv::Vec3f up = shEvaluate(over[s], {0, 0, 1}) - shEvaluate(plain[s], {0, 0, 1});
+    // Facing down, towards the light: pi L + 17/16 * 2.
+    const cv::Vec3f down = shEvaluate(over[s], {0, 0, -1}) - shEvaluate(plain[s], {0, 0, -1});
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(up[k], CV_PI * v.ambient[k] + 2.0 / 16, 1e-4) << s;
+      EXPECT_NEAR(down[k], CV_PI * v.ambient[k] + 2.0 * 17 / 16, 1e-4) << s;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace s3d

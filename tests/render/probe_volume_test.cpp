@@ -239,3 +239,28 @@ TEST(TimeAveraging, SkipsTheFirstFrameAndConvergesToASteadyInput) {
 
 }  // namespace
 }  // namespace s3d
+
+namespace s3d {
+namespace {
+
+TEST(ProbeEnvironment, VolumeCubemapInsideGlobalOutsideSwitchedHalfwayThroughTheFade) {
+  ProbeVolumeDesc a;
+  a.name = "a";
+  a.size = {10, 10, 10};
+  a.fade = {4, 4, 4};
+  ProbeVolumeDesc b = a;  // overlaps a, shares its cubemap
+  b.name = "b";
+  b.center = {20, 0, 0};
+  b.environmentOf = 0;
+  ProbeField f = fieldWithConstants({a, b}, {1, 2}, 0);
+  allocateCubemap(f.environments[0], 2);
+  EXPECT_EQ(environmentAt(f, {0, 0, 0}), &f.environments[0]);
+  EXPECT_EQ(environmentAt(f, {20, 0, 0}), &f.environments[0]);  // b uses a's
+  EXPECT_EQ(environmentAt(f, {50, 0, 0}), nullptr);              // outside: the global (sky)
+  // Along x out of a: the switch is where a's weight crosses 0.5 (smoothstep(0.5) = 0.5 at 2 m into the 4 m fade).
+  EXPECT_EQ(environmentAt(f, {2.9, 0, 0}), &f.environments[0]);
+  EXPECT_EQ(environmentAt(f, {3.1, 0, 0}), nullptr);
+}
+
+}  // namespace
+}  // namespace s3d
