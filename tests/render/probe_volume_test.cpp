@@ -196,8 +196,11 @@ TEST(InvalidProbes, AProbeInsideIsReplacedByItsValidNeighboursMean) {
   valid[center] = valid[corner] = 0;
   sh[center].c[0][0] = sh[corner].c[0][0] = -1000;  // what a probe inside a wall sees
   fillInvalidProbes(sh, valid, v, Sh9{});
-  for (std::size_t i = 0; i < sh.size(); ++i)
-    if (valid[i]) EXPECT_EQ(sh[i].c[0][0], truth[i].c[0][0]);
+  for (std::size_t i = 0; i < sh.size(); ++i) {
+    if (valid[i]) {
+      EXPECT_EQ(sh[i].c[0][0], truth[i].c[0][0]);
+    }
+  }
   EXPECT_NEAR(sh[center].c[0][0], truth[center].c[0][0], 1e-4);  // 6 valid neighbours of a linear field
   const float cornerMean = (truth[probeIndex(v, 1, 0, 0)].c[0][0] + truth[probeIndex(v, 0, 1, 0)].c[0][0] +
                             truth[probeIndex(v, 0, 0, 1)].c[0][0]) / 3;
