@@ -3,11 +3,17 @@
 // exposure carried from frame to frame (RENDER_REFERENCE.md section 4: pre-exposure by the
 // previous frame's adapted luminance, none on the first frame).
 
+#include <filesystem>
 #include <optional>
 
+#include "render/frame/passes.h"
 #include "render/frame/render_view.h"
 #include "render/hdr/exposure.h"
+#include "render/post/post_chain.h"
 #include "render/scene/frame_scene.h"
+#include "render/shadow/cascades.h"
+#include "render/shadow/lightmap.h"
+#include "render/shadow/shadow_proxies.h"
 
 namespace s3d {
 
@@ -19,7 +25,34 @@ struct FrameSettings {
   HdrFormat format = HdrFormat::Half16;
   ExposureSettings exposure;   // preExposureKey is replaced by preExposureKeyFor(format)
   RasterSettings raster;
+  // Shadows and post (off by default here; `s3d render` turns the shadows on). Each runs only
+  // when the scene has what it needs (planPasses, passes.h).
+  bool shadows = false;        // dynamic casters in cascades, through the deferred mask
+  CascadeSettings cascades;
+  ShadowMaskSettings mask;
+  bool fullResolutionMask = false;  // the reference mask instead of the 1/16 one
+  bool staticShadows = false;  // the proxy map for dynamic receivers
+  ProxyShadowSettings proxy;
+  bool lightmaps = false;      // baked static lighting (needs SceneLighting from prepareSceneLighting)
+  LightmapSettings lightmap;
+  PostSettings post;           // the display image's post chain
 };
+
+// What a clip's frames share: the lightmap (baked or read from the cache) and the proxies.
+struct SceneLighting {
+  bool haveLightmap = false;
+  bool lightmapFromCache = false;
+  double lightmapMs = 0;  // bake or cache read
+  Lightmap lightmap;
+  ShadowProxies proxies;
+  std::vector<std::uint8_t> dynamicById;  // objectId -> dynamic
+};
+
+// Builds the scene's lighting for `settings`: the proxies when static shadows are on, the
+// lightmap when lightmaps are on (read from / written to cacheDir; an empty cacheDir bakes
+// without a cache). Throws std::runtime_error for a cache folder that cannot be written.
+SceneLighting prepareSceneLighting(const Scene& scene, const SceneMeshes& meshes, const FrameSettings& settings,
+                                   const std::filesystem::path& cacheDir);
 
 // The buffer value that pre-exposure puts the adapted luminance at: 1.0 for 7e3, whose
 // normals start at 0.25 (mid-grey at 0.18 would sit in its coarse denormals; 1.0 leaves five
@@ -32,6 +65,12 @@ struct RenderedFrame {
   std::optional<RenderedView> left, right;  // with settings.truth
   Camera leftCamera, rightCamera;      // the true eyes' cameras (valid with truth)
   FrameExposure exposure;              // s_n, L^_n, k_n of this frame
+  PassPlan passes;                     // what ran, why, and how long
+  Cascades cascades;                   // dynamic casters (when the pass ran)
+  ShadowMap proxyMap;                  // static proxies around the camera (when the pass ran)
+  FrameShadowing shadowing;            // what every view of the frame shares
+  cv::Mat velocity;                    // CV_32FC2 center view motion (with motion blur)
+  PostResult post;                     // post.display: the display image (empty without post)
 };
 
 // The camera of the true eye at offset k (-0.5 left, +0.5 right) for a center camera: same
@@ -44,5 +83,9 @@ Camera eyeCamera(const Camera& center, double eyeK);
 // exposure. Throws std::invalid_argument for a frame outside the clip or a bad size.
 void renderFrame(RenderedFrame& out, const Scene& scene, const SceneMeshes& meshes, int frame,
                  const FrameSettings& settings, AdaptationState& adaptation);
+// The same with the scene's lighting (null = none: no lightmap, no proxies).
+void renderFrame(RenderedFrame& out, const Scene& scene, const SceneMeshes& meshes, int frame,
+                 const FrameSettings& settings, AdaptationState& adaptation, const SceneLighting* lighting);
+
 
 }  // namespace s3d

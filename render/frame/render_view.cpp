@@ -23,8 +23,17 @@ void renderView(RenderedView& out, const Scene& scene, std::span<const DrawItem>
   auto t = Clock::now();
   rasterize(out.gbuffer, out.scratch, cam, items, settings.raster);
   out.times.rasterMs = msSince(t);
+  ShadeLighting lighting;
+  out.times.shadowMs = 0;
+  if (settings.shadowing) {
+    t = Clock::now();
+    shadowView(out.shadowing, out.gbuffer, *settings.shadowing);
+    out.times.shadowMs = msSince(t);
+    if (!out.shadowing.sunVisibility.empty()) lighting.sunVisibility = &out.shadowing.sunVisibility;
+    if (!out.shadowing.bounce.empty()) lighting.irradiance = &out.shadowing.bounce;
+  }
   t = Clock::now();
-  shadeFrame(out.buffer, out.gbuffer, cam, scene);
+  shadeFrame(out.buffer, out.gbuffer, cam, scene, lighting);
   out.times.shadeMs = msSince(t);
   t = Clock::now();
   if (settings.preExposure != 1) out.buffer *= settings.preExposure;

@@ -12,6 +12,7 @@
 #include "render/raster/rasterize.h"
 #include "render/scene/mesh.h"
 #include "render/scene/scene.h"
+#include "render/shadow/view_shadowing.h"
 
 namespace s3d {
 
@@ -19,10 +20,12 @@ struct ViewSettings {
   HdrFormat format = HdrFormat::Half16;  // the render target the radiance is stored in
   double preExposure = 1;                // s: the buffer holds s * radiance (finite, > 0)
   RasterSettings raster;
+  const FrameShadowing* shadowing = nullptr;  // the frame's shadow inputs; null = an unshadowed sun
 };
 
 struct ViewTimes {
   double rasterMs = 0, shadeMs = 0, storeMs = 0;
+  double shadowMs = 0;  // the shadow mask and the static shadows (view_shadowing.h)
 };
 
 struct RenderedView {
@@ -30,6 +33,7 @@ struct RenderedView {
   cv::Mat buffer;   // CV_32FC3: what the render target holds, s * radiance after encode/decode
   ViewTimes times;
   RasterScratch scratch;  // the rasterizer's working memory, kept from frame to frame
+  ViewShadowing shadowing;  // with settings.shadowing: the mask and the sun visibility shaded with
 };
 
 // Renders `items` as seen by `cam` into `out`, reusing out's planes when their size is

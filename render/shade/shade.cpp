@@ -82,6 +82,10 @@ std::vector<MaterialConsts> materialConsts(const Scene& scene) {
 cv::Vec3f pixelRayDirection(const Camera& cam, int px, int py) { return rayDirection(rayFrame(cam), px, py); }
 
 void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Scene& scene) {
+  shadeFrame(radiance, g, cam, scene, ShadeLighting{});
+}
+
+void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Scene& scene, const ShadeLighting& lighting) {
   radiance.create(g.depth.size(), CV_32FC3);
   const RayFrame rays = rayFrame(cam);
   const std::vector<MaterialConsts> materials = materialConsts(scene);
@@ -110,6 +114,8 @@ void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Sc
       const int* object = g.objectId.ptr<int>(y);
       const int* material = g.materialId.ptr<int>(y);
       V3* out = radiance.ptr<V3>(y);
+      const float* sunVis = lighting.sunVisibility ? lighting.sunVisibility->ptr<float>(y) : nullptr;
+      const V3* extraE = lighting.irradiance ? lighting.irradiance->ptr<V3>(y) : nullptr;
       // Per row, not per tile: a pixel's value must not depend on where its tile starts.
       const V3 rowRay = rayForward + (rayY0 - float(y) * invF) * rayUp;
       for (int x = tile.x; x < tile.x + tile.width; ++x) {
@@ -134,10 +140,10 @@ void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Sc
           const float t = textureMix(m.albedo, uv[x], footprint);
           albedo = (1 - t) * mc.colorA + t * mc.colorB;  // albedoAt
         }
-        const float nDotL = std::max(dot(n, toSun), 0.0f);
+        const float nDotL = std::max(dot(n, toSun), 0.0f) * (sunVis ? sunVis[x] : 1.0f);  // shadowed sun
         const float up = std::clamp(0.5f + 0.5f * n.z, 0.0f, 1.0f);
         const V3 skyE = piI * (up * (horizon + std::max(n.z, 0.0f) * skyDelta) + (1.0f - up) * ground);
-        const V3 irr = nDotL * sunE + skyE;
+        const V3 irr = extraE ? nDotL * sunE + skyE + extraE[x] : nDotL * sunE + skyE;
         V3 c{albedo.x * irr.x * invPi, albedo.y * irr.y * invPi, albedo.z * irr.z * invPi};
         if (mc.specular || mc.reflective) {
           const V3 toEye = (1.0f / eyeDist) * e;

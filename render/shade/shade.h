@@ -24,6 +24,15 @@ namespace s3d {
 // (an id past the scene's materials is a broken contract: assert).
 void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Scene& scene);
 
+// What the shadow passes (render/shadow/view_shadowing.h) hand the shading: planes of g's size,
+// either may be absent.
+struct ShadeLighting {
+  const cv::Mat* sunVisibility = nullptr;  // CV_32F in [0, 1]: scales the sun's diffuse and highlight; null = 1
+  const cv::Mat* irradiance = nullptr;     // CV_32FC3: added to the diffuse irradiance (baked bounce); null = 0
+};
+// shadeFrame with shadows and baked light.
+void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Scene& scene, const ShadeLighting& lighting);
+
 // The world direction of the ray through pixel center (px + 0.5, py + 0.5) of cam (unit).
 cv::Vec3f pixelRayDirection(const Camera& cam, int px, int py);
 

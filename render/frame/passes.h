@@ -1,0 +1,60 @@
+#pragma once
+// The frame as a list of passes derived from the scene and the requested outputs: a pass whose
+// inputs the scene lacks, or that nobody asked for, does not run (no dynamic casters -> no
+// cascades and no mask; no bloom source or bloom off -> no bloom; no --truth -> no eye renders).
+// Each pass carries why it runs or why not, and its time for the frame, for `s3d render --explain`.
+//
+// Adding a pass (e.g. the irradiance volume lookup: "no volumes -> no volume lookups"): an
+// enumerator before Count, its name in passName, and one decision line in planPasses.
+
+#include <array>
+#include <string>
+
+#include "render/scene/scene.h"
+
+namespace s3d {
+
+enum class Pass {
+  LightmapBake,    // once per scene (or read from the cache)
+  ProxyShadowMap,  // static casters for dynamic receivers, 256^2
+  ShadowCascades,  // dynamic casters
+  ShadowMask,      // deferred 1/16 mask
+  Rasterize,
+  Shade,
+  Store,
+  Exposure,
+  MotionBlur,
+  Bloom,
+  ToneMap,
+  ColorGrade,
+  Mlaa,
+  TrueEyes,
+  Count
+};
+inline constexpr std::size_t kPassCount = std::size_t(Pass::Count);
+
+const char* passName(Pass p);
+
+struct PassDecision {
+  bool runs = false;
+  std::string why;
+  double ms = 0;  // this frame's time (0 when it did not run)
+};
+
+struct PassPlan {
+  std::array<PassDecision, kPassCount> passes;
+  PassDecision& operator[](Pass p) { return passes[std::size_t(p)]; }
+  const PassDecision& operator[](Pass p) const { return passes[std::size_t(p)]; }
+  bool runs(Pass p) const { return passes[std::size_t(p)].runs; }
+};
+
+struct FrameSettings;
+
+// The plan for frames of `scene` rendered with `settings` (times zero).
+PassPlan planPasses(const Scene& scene, const FrameSettings& settings);
+
+// One line per pass: "  run  shadow mask            1.23 ms  2 cascades of dynamic casters" or
+// "  skip bloom                            bloom off (--bloom)".
+std::string explainPasses(const PassPlan& plan);
+
+}  // namespace s3d

@@ -1,0 +1,42 @@
+#pragma once
+// The post chain of the center view, HDR buffer in, display image out:
+//   motion blur (HDR, dynamic objects only) -> exposure -> bloom (HDR) -> tone map ->
+//   sRGB encode -> colour grading (3D LUT, display-encoded) -> MLAA (display-encoded) -> 8 bits.
+// Each step is optional (PostSettings) and timed (PostResult). The written center EXR stays
+// the unprocessed render, so stereo conversion and comparisons see the renderer's radiance.
+
+#include <opencv2/core.hpp>
+
+#include "render/hdr/tonemap.h"
+#include "render/post/bloom.h"
+#include "render/post/color_lut.h"
+#include "render/post/mlaa.h"
+#include "render/post/motion_blur.h"
+
+namespace s3d {
+
+struct PostSettings {
+  bool motionBlur = false;
+  MotionBlurSettings motion;
+  bool bloom = false;
+  BloomSettings bloomSettings;
+  ToneCurve curve = ToneCurve::Reinhard;
+  bool grade = false;
+  ColorLut lut = identityLut();
+  bool mlaa = false;
+  MlaaSettings mlaaSettings;
+};
+
+struct PostResult {
+  cv::Mat display;  // CV_8UC3, RGB order, sRGB
+  double motionBlurMs = 0, bloomMs = 0, toneMapMs = 0, gradeMs = 0, mlaaMs = 0;
+  bool bloomHadSource = false;
+  long long mlaaPixels = 0;
+};
+
+// `buffer` (CV_32FC3, s * radiance, the shown columns), `bufferExposure` = k / s > 0,
+// `velocity` CV_32FC2 of buffer's size or null (no motion blur then).
+void runPostChain(PostResult& out, const cv::Mat& buffer, double bufferExposure, const cv::Mat* velocity,
+                  const PostSettings& s);
+
+}  // namespace s3d
