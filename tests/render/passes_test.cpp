@@ -1,0 +1,111 @@
+// The frame's pass list: a scene pays only for what it has. An empty sky scene runs no shadow
+// pass; a static scene no cascades and no mask; dynamic casters bring both; the reasons and
+// times reach --explain.
+#include "render/frame/passes.h"
+
+#include <gtest/gtest.h>
+
+#include "render/frame/render_frame.h"
+#include "render/scene/clip_parser.h"
+
+namespace s3d {
+namespace {
+
+FrameSettings everything() {
+  FrameSettings s;
+  s.width = 96;
+  s.height = 54;
+  s.shadows = s.staticShadows = s.lightmaps = true;
+  s.post.bloom = s.post.mlaa = s.post.grade = s.post.motionBlur = true;
+  return s;
+}
+
+Scene clip(const std::string& instances) {
+  return parseClip(R"({
+    "frames": {"first": 0, "last": 3, "fps": 24},
+    "render": {"width": 96, "height": 54},
+    "camera": {"fov": 60, "near": 0.1, "far": 500, "path": {"type": "fixed", "position": [0, -12, 6], "lookAt": [0, 0, 0]}},
+    "sun": {"direction": [0.3, -0.2, 1], "color": [1, 1, 1], "intensity": 3},
+    "sky": {"zenith": [0.2, 0.4, 0.8], "horizon": [0.7, 0.8, 0.9], "intensity": 1},
+    "materials": [{"name": "m", "albedo": [0.5, 0.5, 0.5]}],
+    "splines": [{"name": "loop", "closed": true, "points": [[-20, -20, 0], [20, -20, 0], [20, 20, 0], [-20, 20, 0]]}],
+    "instances": [)" + instances + "]}", "passes.json");
+}
+
+const char* kGround = R"({"name": "ground", "primitive": {"type": "plane", "size": [80, 80]}, "material": "m"})";
+const char* kBox = R"({"name": "box", "primitive": {"type": "box", "size": [2, 2, 3]}, "material": "m", "transform": {"translate": [3, 0, 1.5]}})";
+const char* kCar = R"({"name": "car", "primitive": {"type": "car"}, "material": "m", "animation": {"follow": "loop", "speed": 10}})";
+
+TEST(Passes, AnEmptySkySceneRunsNoShadowPass) {
+  Scene sky;  // nothing but sun and sky
+  const PassPlan plan = planPasses(sky, everything());
+  for (Pass p : {Pass::LightmapBake, Pass::ProxyShadowMap, Pass::ShadowCascades, Pass::ShadowMask, Pass::MotionBlur})
+    EXPECT_FALSE(plan.runs(p)) << passName(p) << ": " << plan[p].why;
+  EXPECT_EQ(plan[Pass::ShadowCascades].why, "no dynamic casters");
+  EXPECT_EQ(plan[Pass::LightmapBake].why, "no static geometry");
+
+  // And rendering it does none of that work.
+  SceneMeshes meshes = buildMeshes(sky);
+  AdaptationState a;
+  RenderedFrame f;
+  const SceneLighting lighting = prepareSceneLighting(sky, meshes, everything(), {});
+  EXPECT_FALSE(lighting.haveLightmap);
+  renderFrame(f, sky, meshes, 0, everything(), a, &lighting);
+  EXPECT_FALSE(f.passes.runs(Pass::ShadowMask));
+  EXPECT_TRUE(f.cascades.maps.empty());
+  EXPECT_TRUE(f.center.shadowing.sunVisibility.empty());
+  EXPECT_EQ(f.center.times.shadowMs, 0.0);
+}
+
+TEST(Passes, AStaticSceneRunsNoCascadesAndNoMaskButBakesItsLightmap) {
+  const Scene s = clip(std::string(kGround) + "," + kBox);
+  const PassPlan plan = planPasses(s, everything());
+  EXPECT_FALSE(plan.runs(Pass::ShadowCascades));
+  EXPECT_FALSE(plan.runs(Pass::ShadowMask));
+  EXPECT_FALSE(plan.runs(Pass::ProxyShadowMap)) << "no dynamic receivers";
+  EXPECT_FALSE(plan.runs(Pass::MotionBlur));
+  EXPECT_TRUE(plan.runs(Pass::LightmapBake));
+}
+
+TEST(Passes, DynamicCastersBringCascadesMaskProxiesAndMotionBlur) {
+  const Scene s = clip(std::string(kGround) + "," + kBox + "," + kCar);
+  const PassPlan plan = planPasses(s, everything());
+  for (Pass p : {Pass::ShadowCascades, Pass::ShadowMask, Pass::ProxyShadowMap, Pass::MotionBlur, Pass::LightmapBake})
+    EXPECT_TRUE(plan.runs(p)) << passName(p) << ": " << plan[p].why;
+  EXPECT_NE(plan[Pass::ShadowCascades].why.find("car"), std::string::npos) << plan[Pass::ShadowCascades].why;
+}
+
+TEST(Passes, SwitchedOffFeaturesAndTheSunOffRunNothing) {
+  Scene s = clip(std::string(kGround) + "," + kCar);
+  FrameSettings off;
+  PassPlan plan = planPasses(s, off);
+  for (Pass p : {Pass::LightmapBake, Pass::ProxyShadowMap, Pass::ShadowCascades, Pass::ShadowMask, Pass::MotionBlur,
+                 Pass::Bloom, Pass::ColorGrade, Pass::Mlaa, Pass::TrueEyes})
+    EXPECT_FALSE(plan.runs(p)) << passName(p);
+  s.sun.intensity = 0;
+  plan = planPasses(s, everything());
+  EXPECT_FALSE(plan.runs(Pass::ShadowCascades));
+  EXPECT_EQ(plan[Pass::ShadowCascades].why, "the sun is off");
+}
+
+TEST(Passes, ARenderedFrameTimesWhatRanAndExplainListsEveryPass) {
+  const Scene s = clip(std::string(kGround) + "," + kBox + "," + kCar);
+  const SceneMeshes meshes = buildMeshes(s);
+  const SceneLighting lighting = prepareSceneLighting(s, meshes, everything(), {});
+  ASSERT_TRUE(lighting.haveLightmap);
+  AdaptationState a;
+  RenderedFrame f;
+  renderFrame(f, s, meshes, 1, everything(), a, &lighting);
+  EXPECT_TRUE(f.passes.runs(Pass::ShadowMask));
+  EXPECT_GT(f.passes[Pass::Rasterize].ms, 0);
+  EXPECT_GT(f.passes[Pass::ShadowCascades].ms, 0);
+  EXPECT_FALSE(f.post.display.empty());
+  EXPECT_EQ(f.post.display.cols, 96);
+  const std::string text = explainPasses(f.passes);
+  for (std::size_t i = 0; i < kPassCount; ++i) EXPECT_NE(text.find(passName(Pass(i))), std::string::npos) << passName(Pass(i));
+  EXPECT_NE(text.find("skip  true eyes"), std::string::npos) << text;
+  EXPECT_NE(text.find("no --truth"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace s3d
