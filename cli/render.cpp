@@ -4,8 +4,11 @@
 // --truth the true eyes DIR/left.####.exr and DIR/right.####.exr (same channels); with
 // --stereo the eyes s3d synthesizes from the center view, DIR/synth/left.####.exr and
 // DIR/synth/right.####.exr. Frames are rendered in order: exposure adapts from frame to
-// frame, starting at the first frame rendered.
+// frame, starting at the first frame rendered. Shadows (cascades, mask, proxies, lightmaps)
+// are on and run where the scene has what they need; post effects are opt-in; --explain
+// prints each frame's passes with why they ran or not and their times.
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -17,6 +20,7 @@
 #include "cli/stereo_options.h"
 #include "io/sequence.h"
 #include "render/frame/render_frame.h"
+#include "render/frame/split_screen.h"
 #include "render/scene/clip_parser.h"
 #include "stereo/reproject.h"
 
@@ -30,6 +34,12 @@ struct RenderOptions {
   FrameSettings frame;
   bool stereo = false;
   bool quiet = false;
+  bool explain = false;
+  std::string lightmapCache;  // empty = the user's cache folder; "none" = no cache
+  std::string grade;          // "", a look name or a .cube file
+  std::optional<double> shadowDistanceM;
+  bool noPost = false;        // ignore the clip's effects
+  int viewports = 0;          // split screen: the first N of the clip's viewports (0 = all)
   std::optional<int> threads;
 };
 
@@ -48,6 +58,47 @@ std::vector<int> framesToRender(const RenderOptions& o, const Scene& scene) {
   return frames;
 }
 
+// $XDG_CACHE_HOME/s3d/lightmaps, else ~/.cache/s3d/lightmaps, else none.
+std::filesystem::path lightmapCacheDir(const std::string& option) {
+  if (option == "none") return {};
+  if (!option.empty()) return option;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::filesystem::path(xdg) / "s3d" / "lightmaps";
+  if (const char* home = std::getenv("HOME"); home && *home) return std::filesystem::path(home) / ".cache" / "s3d" / "lightmaps";
+  return {};
+}
+
+void printExplain(int frame, const RenderedFrame& rf) {
+  std::printf("frame %d passes:\n%s", frame, explainPasses(rf.passes).c_str());
+  if (rf.passes.runs(Pass::ShadowMask)) {
+    const ShadowMaskStats& st = rf.center.shadowing.stats;
+    std::printf("  shadow mask: %lld of %lld blocks on edges, %.1f%% of pixels re-evaluated at full resolution\n",
+                st.edgeBlocks, st.blocks, 100.0 * st.reevaluatedShare());
+  }
+}
+
+// A clip with viewports: the split-screen composite per frame (display only; the stereo
+// outputs are for single-camera clips).
+int runSplitScreen(const RenderOptions& o, const Scene& scene, const SceneMeshes& meshes, const FrameSettings& settings,
+                   const SceneLighting& lighting, const std::vector<int>& frames) {
+  AdaptationState adaptation;
+  SplitFrame sf;
+  for (int frame : frames) {
+    renderSplitFrame(sf, scene, meshes, frame, settings, adaptation, &lighting, o.viewports);
+    writeSplitDisplay(o.outputDir, sf.buffer, sf.exposure.bufferExposure, frame);
+    if (!o.quiet)
+      std::printf("frame %d: %zu viewports %.1f ms (shared work %.1f ms, done once)\n", frame, sf.views.size(),
+                  sf.sharedMs + sf.viewportsMs, sf.sharedMs);
+    if (o.explain)
+      for (std::size_t v = 0; v < sf.views.size(); ++v) {
+        const ViewTimes& t = sf.views[v].times;
+        std::printf("  viewport %zu: raster %.2f ms, shadows %.2f ms (%.1f%% of pixels re-evaluated), shade %.2f ms\n", v,
+                    t.rasterMs, t.shadowMs, 100.0 * sf.views[v].shadowing.stats.reevaluatedShare(), t.shadeMs);
+      }
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 int runRender(const RenderOptions& o) {
   std::unique_ptr<tbb::global_control> threadLimit;
   if (o.threads)
@@ -57,14 +108,28 @@ int runRender(const RenderOptions& o) {
   const std::vector<int> frames = framesToRender(o, scene);
   const SceneMeshes meshes = buildMeshes(scene);
   const std::filesystem::path dir(o.outputDir);
+  FrameSettings settings = o.frame;
+  if (!o.grade.empty()) {
+    settings.post.grade = true;
+    if (o.grade == "warm") settings.post.lut = lookLut(1.1f, 1.1f, 1.0f);
+    else if (o.grade == "cool") settings.post.lut = lookLut(1.05f, 0.9f, -1.0f);
+    else settings.post.lut = readCubeLut(o.grade);
+  }
+  if (!o.noPost) applyClipEffects(settings, scene.effects);
+  if (o.shadowDistanceM) settings.cascades.shadowDistanceM = *o.shadowDistanceM;
+  const SceneLighting lighting = prepareSceneLighting(scene, meshes, settings, lightmapCacheDir(o.lightmapCache));
+  if (!scene.viewports.empty() || o.viewports > 1) {
+    if (o.stereo || o.frame.truth) throw OptionError("--stereo and --truth need a single-camera clip; " + o.clip + " is split screen");
+    return runSplitScreen(o, scene, meshes, settings, lighting, frames);
+  }
 
   AdaptationState adaptation;
   RenderedFrame rf;
   std::vector<EyeResult> synth;
   for (int frame : frames) {
     const auto start = std::chrono::steady_clock::now();
-    renderFrame(rf, scene, meshes, frame, o.frame, adaptation);
-    writeRenderedFrame(dir, rf, scene, o.frame);
+    renderFrame(rf, scene, meshes, frame, settings, adaptation, &lighting);
+    writeRenderedFrame(dir, rf, scene, settings);
     double stereoMs = 0;
     if (o.stereo) stereoMs = writeSynthesizedEyes(dir / "synth", rf, scene, synth);
     if (!o.quiet) {
@@ -75,8 +140,9 @@ int runRender(const RenderOptions& o) {
                   frame, t.rasterMs + t.shadeMs + t.storeMs, t.rasterMs, t.shadeMs, t.storeMs,
                   o.stereo ? (", stereo " + std::to_string(int(stereoMs + 0.5)) + " ms").c_str() : "",
                   totalMs);
-      std::fflush(stdout);
     }
+    if (o.explain) printExplain(frame, rf);
+    std::fflush(stdout);
   }
   return 0;
 }
@@ -108,6 +174,28 @@ Command addRenderCommand(CLI::App& root) {
                 "Store radiance unscaled (no pre-exposure by the previous frame's luminance)");
   app->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   app->add_flag("-q,--quiet", o->quiet, "No line per frame");
+  f.shadows = f.staticShadows = f.lightmaps = true;
+  app->add_flag("--explain", o->explain, "Print each frame's passes: why each runs or not, and its time");
+  app->add_flag("--no-shadows", [&f](std::int64_t) { f.shadows = f.staticShadows = f.lightmaps = false; },
+                "No shadows at all (no cascades, mask, proxy map or lightmap)");
+  app->add_flag("--no-dynamic-shadows", [&f](std::int64_t) { f.shadows = false; }, "No cascades and no shadow mask");
+  app->add_flag("--no-lightmap", [&f](std::int64_t) { f.lightmaps = false; }, "No baked lighting on static geometry");
+  app->add_option("--lightmap-cache", o->lightmapCache,
+                  "Lightmap cache folder, or 'none' (default $XDG_CACHE_HOME/s3d/lightmaps or ~/.cache/s3d/lightmaps)");
+  app->add_flag("--full-res-mask", f.fullResolutionMask, "Evaluate the shadow mask at every pixel (the reference)");
+  app->add_option("--shadow-distance", o->shadowDistanceM, "Far end of the shadow cascades, metres (default: the clip's, 60)")
+      ->check(CLI::Range(0.5, 1e5));
+  app->add_flag("--bloom", f.post.bloom, "Bloom in the display image");
+  app->add_flag("--mlaa", f.post.mlaa, "Morphological anti-aliasing of the display image");
+  app->add_flag("--motion-blur", f.post.motionBlur, "Per-object motion blur in the display image");
+  app->add_option("--viewports", o->viewports, "Split screen: render the first N of the clip's viewports (default all)")
+      ->check(CLI::Range(1, 4));
+  app->add_flag("--no-post", o->noPost, "Ignore the post effects the clip's `effects` key asks for");
+  app->add_option("--grade", o->grade, "Colour grading: 'warm', 'cool' or a .cube 3D LUT file");
+  app->add_flag("--post", [&f, o](std::int64_t) {
+    f.post.bloom = f.post.mlaa = f.post.motionBlur = true;
+    if (o->grade.empty()) o->grade = "warm";
+  }, "Every post effect (bloom, grade 'warm' unless --grade, MLAA, motion blur)");
   return {app, [o] { return runRender(*o); }};
 }
 

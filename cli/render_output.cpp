@@ -90,12 +90,19 @@ void writeRenderedFrame(const std::filesystem::path& dir, const RenderedFrame& f
 
   ImageToWrite display;
   const cv::Mat shown = f.center.buffer.colRange(cam.overscanPx, cam.overscanPx + cam.width);
-  display.pixels = toDisplaySrgb8(shown, f.exposure.bufferExposure);
+  display.pixels = f.post.display.empty() ? toDisplaySrgb8(shown, f.exposure.bufferExposure) : f.post.display;
   display.attributes = {kNoTimestamp};
   writeImage(framePath(dir, "display", frame, "png").string(), display, frame, PixelType::UInt8);
 
   if (f.left) writeView(framePath(dir, "left", frame, "exr"), *f.left, f.leftCamera, scene, f, settings.format);
   if (f.right) writeView(framePath(dir, "right", frame, "exr"), *f.right, f.rightCamera, scene, f, settings.format);
+}
+
+void writeSplitDisplay(const std::filesystem::path& dir, const cv::Mat& buffer, double bufferExposure, int frame) {
+  ImageToWrite display;
+  display.pixels = toDisplaySrgb8(buffer, bufferExposure);
+  display.attributes = {kNoTimestamp};
+  writeImage(framePath(dir, "display", frame, "png").string(), display, frame, PixelType::UInt8);
 }
 
 double writeSynthesizedEyes(const std::filesystem::path& dir, const RenderedFrame& f, const Scene& scene,

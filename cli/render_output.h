@@ -27,6 +27,9 @@ cv::Mat sceneRadianceRgba(const RenderedView& view, double preExposure);
 void writeRenderedFrame(const std::filesystem::path& dir, const RenderedFrame& f, const Scene& scene,
                         const FrameSettings& settings);
 
+// Writes a split-screen frame's composite as DIR/display.####.png (tone-mapped sRGB).
+void writeSplitDisplay(const std::filesystem::path& dir, const cv::Mat& buffer, double bufferExposure, int frame);
+
 // Synthesizes both eyes from f's center view as center.####.exr stores it (half color) with stereoRigOf (into `eyes`, reused across
 // frames) and writes DIR/left.####.exr and DIR/right.####.exr. Returns the conversion time
 // (ms, without writing).

@@ -1,4 +1,4 @@
-# Generates clips/track.json (deterministic: the same file on every run). Pure Python.
+# Generates clips/track.json and clips/split4.json (deterministic: the same files on every run). Pure Python.
 # Usage: python3 scripts/gen_track.py
 import json, math, os, random
 
@@ -77,6 +77,7 @@ materials = [
   {"name": "car_red", "albedo": {"kind": "stripes", "colors": [[0.7, 0.04, 0.03], [0.85, 0.85, 0.85]], "period": 0.5, "axis": "u"}, "specular": 0.4, "shininess": 64, "reflective": 0.1},
   {"name": "car_blue", "albedo": {"kind": "stripes", "colors": [[0.04, 0.12, 0.6], [0.85, 0.85, 0.85]], "period": 0.5, "axis": "u"}, "specular": 0.4, "shininess": 64, "reflective": 0.1},
   {"name": "car_yellow", "albedo": {"kind": "checker", "colors": [[0.8, 0.6, 0.04], [0.1, 0.1, 0.1]], "period": 0.4}, "specular": 0.4, "shininess": 64, "reflective": 0.1},
+  {"name": "lamp", "albedo": [0.9, 0.9, 0.85], "emissive": [40.0, 36.0, 28.0]},
   {"name": "car_green", "albedo": {"kind": "stripes", "colors": [[0.05, 0.45, 0.12], [0.85, 0.85, 0.85]], "period": 0.5, "axis": "v"}, "specular": 0.4, "shininess": 64, "reflective": 0.1},
 ]
 
@@ -181,6 +182,12 @@ for name, mat, s0, lat, v in cars:
     instances.append({"name": name, "primitive": {"type": "car", "length": 4.4, "width": 1.9, "height": 1.3, "wheelRadius": 0.34},
                       "material": mat, "animation": {"follow": "track", "speed": v, "start": s0, "lateral": lat}})
 
+# Floodlights under the grandstand roof's front edge: emissive spheres, the scene's bloom sources.
+for k, sq in enumerate((10.0, 22.0, 34.0, 46.0)):
+    x, y, tx, ty = at(sq)
+    instances.append({"name": f"floodlight_{k}", "primitive": {"type": "sphere", "radius": 0.35, "segments": 12}, "material": "lamp",
+                      "transform": {"translate": r3((x - 12.8 * ty, y + 12.8 * tx, 8.4))}})
+
 clip = {
   "description": "A racing scene: a %.0f m closed track with barriers, an overpass, a tunnel, trees, buildings and four cars; "
                  "the camera chases the red car. Placed by a generator script (track geometry, then trees and buildings kept clear of it)." % LENGTH,
@@ -194,6 +201,10 @@ clip = {
   "materials": materials,
   "splines": splines,
   "instances": instances,
+  # Everything issue 6 adds: shadows of the cars in two cascades to 60 m (and the lightmap and
+  # proxy shadows, which need no key), bloom off the floodlights, a graded look, MLAA, motion blur.
+  "effects": {"shadowDistance": 60, "bloom": True, "bloomThreshold": 1.0, "bloomIntensity": 0.25,
+              "grade": "warm", "mlaa": True, "motionBlur": True},
 }
 
 def dump(o, ind=0):
@@ -208,5 +219,14 @@ def dump(o, ind=0):
         return "[\n" + ",\n".join(f"{sp}  {dump(e, ind + 1)}" for e in o) + "\n" + sp + "]"
     return json.dumps(o)
 
-open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "clips", "track.json"), "w").write(dump(clip) + "\n")
+clips = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "clips")
+open(os.path.join(clips, "track.json"), "w").write(dump(clip) + "\n")
+
+# Four-player split screen: the same race, one chase camera per car (quadrants, row-major).
+split = dict(clip)
+split["description"] = "Four-player split screen of the track clip: one chase camera per car, in quadrants."
+split["frames"] = {"first": 0, "last": 23, "fps": 24}
+split["viewports"] = [{"type": "chase", "target": name, "distance": 8, "height": 2.6, "lookAhead": 20, "lookHeight": 1.0}
+                      for name, _, _, _, _ in cars]
+open(os.path.join(clips, "split4.json"), "w").write(dump(split) + "\n")
 print("length %.1f m, min radius %.1f m, instances %d, trees %d, buildings %d" % (LENGTH, min_radius(), len(instances), nt, nb))

@@ -33,7 +33,7 @@ endif()
 # Benchmarks: built, never run by ctest (run build/tests/s3d_bench and s3d_batch_bench by hand).
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 list(REMOVE_ITEM bench_sources ${CMAKE_CURRENT_SOURCE_DIR}/bench/batch_bench.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/bench/render_bench.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/bench/render_bench.cpp ${CMAKE_CURRENT_SOURCE_DIR}/bench/frame_passes_bench.cpp)
 if(bench_sources)
   add_executable(s3d_bench ${bench_sources})
   target_link_libraries(s3d_bench PRIVATE s3d_stereo s3d_io s3d_render benchmark::benchmark opencv_imgproc)
@@ -42,6 +42,10 @@ endif()
 add_executable(s3d_render_bench bench/render_bench.cpp)
 target_link_libraries(s3d_render_bench PRIVATE s3d_render s3d_stereo benchmark::benchmark opencv_imgproc)
 target_compile_definitions(s3d_render_bench PRIVATE S3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Issue 6: the frame's passes, shadow mask figures, split screen, post chain (build/tests/s3d_frame_bench).
+add_executable(s3d_frame_bench bench/frame_passes_bench.cpp)
+target_link_libraries(s3d_frame_bench PRIVATE s3d_render s3d_stereo benchmark::benchmark opencv_imgproc)
+target_compile_definitions(s3d_frame_bench PRIVATE S3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET s3d_cli)  # whole-command throughput: links the command line in-process
   add_executable(s3d_batch_bench bench/batch_bench.cpp)
   target_link_libraries(s3d_batch_bench PRIVATE s3d_cli benchmark::benchmark)

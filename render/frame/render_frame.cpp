@@ -34,6 +34,21 @@ std::vector<ObjectMotion> objectMotions(const Scene& scene, const SceneMeshes& m
 
 }  // namespace
 
+void applyClipEffects(FrameSettings& s, const ClipEffects& e) {
+  s.cascades.shadowDistanceM = e.shadowDistanceM;
+  if (e.bloom) {
+    s.post.bloom = true;
+    s.post.bloomSettings.threshold = e.bloomThreshold;
+    s.post.bloomSettings.intensity = e.bloomIntensity;
+  }
+  if (!e.grade.empty() && !s.post.grade) {
+    s.post.grade = true;
+    s.post.lut = e.grade == "warm" ? lookLut(1.1f, 1.1f, 1.0f) : lookLut(1.05f, 0.9f, -1.0f);
+  }
+  s.post.mlaa |= e.mlaa;
+  s.post.motionBlur |= e.motionBlur;
+}
+
 SceneLighting prepareSceneLighting(const Scene& scene, const SceneMeshes& meshes, const FrameSettings& settings,
                                    const std::filesystem::path& cacheDir) {
   SceneLighting out;

@@ -48,6 +48,11 @@ struct SceneLighting {
   std::vector<std::uint8_t> dynamicById;  // objectId -> dynamic
 };
 
+// Adds what the clip's `effects` key asks for to `s`: its shadow distance, and the post
+// effects it turns on (bloom with its threshold and intensity, the grade's look LUT, MLAA,
+// motion blur). Effects already on in `s` stay on.
+void applyClipEffects(FrameSettings& s, const ClipEffects& e);
+
 // Builds the scene's lighting for `settings`: the proxies when static shadows are on, the
 // lightmap when lightmaps are on (read from / written to cacheDir; an empty cacheDir bakes
 // without a cache). Throws std::runtime_error for a cache folder that cannot be written.

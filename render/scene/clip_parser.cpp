@@ -30,6 +30,10 @@
 //     transform: { translate? ([0,0,0]), rotate?, scale? (1 or [x, y, z]) }
 //       rotate:  { yaw?, pitch?, roll? } | { axis, angle }
 //     animation: { follow: spline, speed: >= 0, start? (0), lateral? (0) }
+//   viewports?: [ path, ... ]     1-4 camera paths (as camera.path) for split screen, in screen
+//                                 order (1: full, 2: top/bottom, 3-4: quadrants); camera.fov etc. apply
+//   effects?:  { shadowDistance? (60), bloom? (false), bloomThreshold? (1), bloomIntensity? (0.25),
+//                grade? ("warm" | "cool"), mlaa? (false), motionBlur? (false) }
 #include "render/scene/clip_parser.h"
 
 #include "render/scene/spline.h"
@@ -354,13 +358,34 @@ ClipCamera parseCamera(const JsonNode& n, const Scene& scene, const std::vector<
   return c;
 }
 
+std::vector<CameraPath> parseViewports(const JsonNode& n, const Scene& scene, const std::vector<SplineCurve>& curves) {
+  const std::size_t count = expectArray(n, 1);
+  if (count > 4) clipFail(n, "at most 4 viewports, got " + std::to_string(count));
+  std::vector<CameraPath> out;
+  for (std::size_t i = 0; i < count; ++i) out.push_back(parseCameraPath(element(n, i), scene, curves));
+  return out;
+}
+
+ClipEffects parseEffects(const JsonNode& n) {
+  expectObject(n, keysOf({"shadowDistance", "bloom", "bloomThreshold", "bloomIntensity", "grade", "mlaa", "motionBlur"}));
+  ClipEffects e;
+  e.shadowDistanceM = optionalPositive(n, "shadowDistance", e.shadowDistanceM);
+  if (const auto b = optionalChild(n, "bloom")) e.bloom = boolean(*b);
+  e.bloomThreshold = float(optionalPositive(n, "bloomThreshold", e.bloomThreshold));
+  e.bloomIntensity = float(optionalNonNegative(n, "bloomIntensity", e.bloomIntensity));
+  if (const auto g = optionalChild(n, "grade")) e.grade = choice(*g, {"warm", "cool"}, "grade") == 0 ? "warm" : "cool";
+  if (const auto m = optionalChild(n, "mlaa")) e.mlaa = boolean(*m);
+  if (const auto m = optionalChild(n, "motionBlur")) e.motionBlur = boolean(*m);
+  return e;
+}
+
 }  // namespace
 
 Scene parseClip(std::string_view json, const std::string& fileName) {
   const nlohmann::json doc = parseJsonText(json, fileName);
   const JsonNode root{&doc, "", &fileName};
   expectObject(root, keysOf({"description", "frames", "render", "camera", "sun", "sky", "stereo", "materials",
-                             "splines", "instances"}));
+                             "splines", "instances", "viewports", "effects"}));
   Scene scene;
   scene.fileName = fileName;
   if (const auto d = optionalChild(root, "description")) scene.description = nonEmptyString(*d);
@@ -410,6 +435,8 @@ Scene parseClip(std::string_view json, const std::string& fileName) {
   checkUniqueNames(instances, scene.instances);
 
   scene.camera = parseCamera(child(root, "camera"), scene, curves);
+  if (const auto v = optionalChild(root, "viewports")) scene.viewports = parseViewports(*v, scene, curves);
+  if (const auto e = optionalChild(root, "effects")) scene.effects = parseEffects(*e);
   return scene;
 }
 

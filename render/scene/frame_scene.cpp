@@ -59,6 +59,10 @@ cv::Matx44d instanceToWorld(const Scene& scene, const SceneMeshes& meshes, std::
 }
 
 CameraPose cameraPoseAt(const Scene& scene, const SceneMeshes& meshes, double timeS) {
+  return cameraPoseAt(scene, meshes, scene.camera.path, timeS);
+}
+
+CameraPose cameraPoseAt(const Scene& scene, const SceneMeshes& meshes, const CameraPath& path, double timeS) {
   struct Visitor {
     const Scene& scene;
     const SceneMeshes& meshes;
@@ -86,7 +90,7 @@ CameraPose cameraPoseAt(const Scene& scene, const SceneMeshes& meshes, double ti
                         column(ahead, 3) + c.lookHeightM * column(ahead, 2));
     }
   };
-  return std::visit(Visitor{scene, meshes, timeS}, scene.camera.path);
+  return std::visit(Visitor{scene, meshes, timeS}, path);
 }
 
 FrameScene poseScene(const Scene& scene, const SceneMeshes& meshes, int frame) {

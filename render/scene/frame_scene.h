@@ -44,6 +44,8 @@ cv::Matx44d instanceToWorld(const Scene& scene, const SceneMeshes& meshes, std::
 // The camera pose of the clip's camera path at time timeS (seconds); up is world +z made
 // orthogonal to forward.
 CameraPose cameraPoseAt(const Scene& scene, const SceneMeshes& meshes, double timeS);
+// The same for any camera path of the scene (a split-screen viewport's).
+CameraPose cameraPoseAt(const Scene& scene, const SceneMeshes& meshes, const CameraPath& path, double timeS);
 
 // Triangles drawn per frame (over all instances, shared meshes counted per instance).
 std::size_t sceneTriangleCount(const SceneMeshes& meshes);

@@ -208,6 +208,17 @@ struct ClipFrames {
   double fps = 24;
 };
 
+// The clip's post effects and shadow range (issue 6); `s3d render` flags can add to them.
+struct ClipEffects {
+  double shadowDistanceM = 60;  // far end of the dynamic shadow cascades, metres
+  bool bloom = false;
+  float bloomThreshold = 1.0f;  // exposed units (display white before tone mapping)
+  float bloomIntensity = 0.25f;
+  std::string grade;            // "" (none), "warm" or "cool": a look baked into a 16^3 LUT
+  bool mlaa = false;
+  bool motionBlur = false;
+};
+
 struct Scene {
   std::string fileName;     // as given to the parser; for messages
   std::string description;  // free text
@@ -220,6 +231,8 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<Spline> splines;
   std::vector<SceneInstance> instances;
+  std::vector<CameraPath> viewports;  // split screen: 1-4 camera paths; empty = the camera alone
+  ClipEffects effects;
 };
 
 }  // namespace s3d

@@ -1,0 +1,212 @@
+// Issue 6 figures: frame 24 of clips/track.json at 1280x720 with every feature (lightmap,
+// proxy shadows, two cascades, the 1/16 shadow mask, bloom, grade, MLAA, motion blur), the time
+// of each pass, the shadow mask's share of re-evaluated pixels and its error against the
+// full-resolution mask, the cost of 4 split-screen viewports against 1 (clips/split4.json),
+// and the post chain at 1280x720 against the talk's 12.25 ms on the PS3's SPUs.
+// Run: build/tests/s3d_frame_bench   (built, not run by ctest)
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+#include <tbb/global_control.h>
+
+#include "render/frame/render_frame.h"
+#include "render/frame/split_screen.h"
+#include "render/scene/clip_parser.h"
+#include "stereo/reproject.h"
+
+namespace {
+
+using namespace s3d;
+constexpr int kFrame = 24;
+
+FrameSettings allFeatures(const Scene& scene) {
+  FrameSettings s;
+  s.width = 1280;
+  s.height = 720;
+  s.shadows = s.staticShadows = s.lightmaps = true;
+  applyClipEffects(s, scene.effects);
+  return s;
+}
+
+struct Clip {
+  Scene scene;
+  SceneMeshes meshes;
+  FrameSettings settings;
+  SceneLighting lighting;
+};
+
+const Clip& clip(const char* name) {
+  static std::map<std::string, Clip> clips;
+  auto it = clips.find(name);
+  if (it != clips.end()) return it->second;
+  Clip& c = clips[name];
+  c.scene = loadClip(std::string(S3D_SOURCE_DIR "/clips/") + name);
+  c.meshes = buildMeshes(c.scene);
+  c.settings = allFeatures(c.scene);
+  c.lighting = prepareSceneLighting(c.scene, c.meshes, c.settings, "/tmp/s3d_frame_bench_lightmaps");
+  return c;
+}
+
+std::map<std::string, double> g_figures;  // printed after the run
+
+void BM_TrackFrameAllFeatures(benchmark::State& state) {
+  const Clip& c = clip("track.json");
+  AdaptationState a;
+  RenderedFrame f;
+  renderFrame(f, c.scene, c.meshes, kFrame - 1, c.settings, a, &c.lighting);
+  std::array<double, kPassCount> sum{};
+  int n = 0;
+  for (auto _ : state) {
+    renderFrame(f, c.scene, c.meshes, kFrame, c.settings, a, &c.lighting);
+    for (std::size_t p = 0; p < kPassCount; ++p)
+      if (Pass(p) != Pass::LightmapBake) sum[p] += f.passes.passes[p].ms;
+    ++n;
+  }
+  for (std::size_t p = 0; p < kPassCount; ++p) {
+    state.counters[passName(Pass(p))] = p == std::size_t(Pass::LightmapBake) ? c.lighting.lightmapMs : sum[p] / n;
+    g_figures[std::string("pass ") + passName(Pass(p))] = state.counters[passName(Pass(p))];
+  }
+  g_figures["lightmap from cache"] = c.lighting.lightmapFromCache;
+  g_figures["mask reevaluated %"] = 100.0 * f.center.shadowing.stats.reevaluatedShare();
+}
+
+void BM_TrackFrameNoShadowsNoPost(benchmark::State& state) {
+  const Clip& c = clip("track.json");
+  FrameSettings s;
+  s.width = 1280;
+  s.height = 720;
+  AdaptationState a;
+  RenderedFrame f;
+  renderFrame(f, c.scene, c.meshes, kFrame, s, a, nullptr);
+  for (auto _ : state) renderFrame(f, c.scene, c.meshes, kFrame, s, a, nullptr);
+}
+
+// The mask alone on the frame's G-buffer: the 1/16 mask against the full-resolution one.
+void BM_ShadowMask(benchmark::State& state) {
+  const Clip& c = clip("track.json");
+  AdaptationState a;
+  RenderedFrame f;
+  renderFrame(f, c.scene, c.meshes, kFrame, c.settings, a, &c.lighting);
+  const bool full = state.range(0) == 1;
+  cv::Mat mask, edge, reference;
+  ShadowMaskStats st;
+  for (auto _ : state) {
+    if (full) fullResolutionShadowMask(mask, f.center.gbuffer, f.cascades);
+    else st = deferredShadowMask(mask, edge, f.center.gbuffer, f.cascades, c.settings.mask);
+  }
+  if (full) return;
+  fullResolutionShadowMask(reference, f.center.gbuffer, f.cascades);
+  const ShadowMaskError e = compareShadowMasks(mask, reference);
+  ShadowMaskSettings sharp = c.settings.mask;
+  sharp.blur = false;
+  cv::Mat unblurred;
+  deferredShadowMask(unblurred, edge, f.center.gbuffer, f.cascades, sharp);
+  const ShadowMaskError eSharp = compareShadowMasks(unblurred, reference);
+  state.counters["reevaluated%"] = 100.0 * st.reevaluatedShare();
+  state.counters["meanAbsErr"] = e.meanAbs;
+  state.counters["differing%"] = 100.0 * e.differingShare;
+  g_figures["mask reevaluated %"] = 100.0 * st.reevaluatedShare();
+  g_figures["mask edge blocks"] = double(st.edgeBlocks);
+  g_figures["mask blocks"] = double(st.blocks);
+  g_figures["mask mean abs error (blurred)"] = e.meanAbs;
+  g_figures["mask pixels differing > 0.1 % (blurred)"] = 100.0 * e.differingShare;
+  g_figures["mask mean abs error (no blur)"] = eSharp.meanAbs;
+  g_figures["mask pixels differing > 0.1 % (no blur)"] = 100.0 * eSharp.differingShare;
+  g_figures["shadowed pixels % (full-res)"] = 100.0 * cv::countNonZero(reference < 0.5f) / double(reference.total());
+}
+
+void BM_ProxyShadowMap256(benchmark::State& state) {
+  const Clip& c = clip("track.json");
+  const FrameScene pose = poseScene(c.scene, c.meshes, kFrame);
+  ShadowMap map;
+  for (auto _ : state)
+    renderProxyShadowMap(map, c.lighting.proxies, c.scene.sun.direction, pose.camera.pose.position, c.settings.proxy);
+  state.counters["proxies"] = double(c.lighting.proxies.items.size());
+}
+
+// The talk's chain: average log luminance, tone map, MLAA, motion blur, bloom (+ our grade),
+// and the stereo conversion of the center view into both eyes.
+void BM_PostChain(benchmark::State& state) {
+  const Clip& c = clip("track.json");
+  AdaptationState a;
+  RenderedFrame f;
+  renderFrame(f, c.scene, c.meshes, kFrame, c.settings, a, &c.lighting);
+  const bool withStereo = state.range(0) == 1;
+  const Camera& cam = f.pose.camera;
+  StereoRig rig;
+  rig.focalPx = focalPx(cam);
+  rig.interaxial = cam.interaxial;
+  rig.convergence = cam.convergence;
+  const EyeView eyes[2] = {{"left", -0.5}, {"right", 0.5}};
+  std::vector<EyeResult> out;
+  cv::Mat rgba;
+  PostResult post;
+  for (auto _ : state) {
+    const LogLuminance m = averageLogLuminance(f.center.buffer);
+    benchmark::DoNotOptimize(m.average);
+    runPostChain(post, f.center.buffer, f.exposure.bufferExposure, &f.velocity, c.settings.post);
+    if (withStereo) {
+      cv::cvtColor(f.center.buffer, rgba, cv::COLOR_RGB2RGBA);
+      reproject(out, rgba, f.center.gbuffer.depth, {}, rig, eyes, cam.width, {});
+    }
+  }
+  state.counters["motionBlurMs"] = post.motionBlurMs;
+  state.counters["bloomMs"] = post.bloomMs;
+  state.counters["toneMapMs"] = post.toneMapMs;
+  state.counters["gradeMs"] = post.gradeMs;
+  state.counters["mlaaMs"] = post.mlaaMs;
+}
+
+void BM_SplitScreen(benchmark::State& state) {
+  const Clip& c = clip("split4.json");
+  AdaptationState a;
+  SplitFrame f;
+  const int n = int(state.range(0));
+  renderSplitFrame(f, c.scene, c.meshes, 12, c.settings, a, &c.lighting, n);
+  for (auto _ : state) renderSplitFrame(f, c.scene, c.meshes, 12, c.settings, a, &c.lighting, n);
+  state.counters["sharedMs"] = f.sharedMs;
+}
+
+BENCHMARK(BM_TrackFrameAllFeatures)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_TrackFrameNoShadowsNoPost)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadowMask)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ProxyShadowMap256)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_PostChain)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SplitScreen)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+class TimeReporter : public benchmark::ConsoleReporter {
+ public:
+  std::map<std::string, double> ms;
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs)
+      if (r.run_type == Run::RT_Iteration || r.aggregate_name == "median")
+        ms[r.run_name.function_name + (r.run_name.args.empty() ? "" : "/" + r.run_name.args)] = r.GetAdjustedRealTime();
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  TimeReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  std::printf("\n");
+  for (const auto& [k, v] : g_figures) std::printf("%-42s %10.3f\n", k.c_str(), v);
+  const double all = reporter.ms["BM_TrackFrameAllFeatures"], base = reporter.ms["BM_TrackFrameNoShadowsNoPost"];
+  if (all > 0) std::printf("whole frame, every feature, 1280x720: %.2f ms (without shadows and post: %.2f ms)\n", all, base);
+  const double m16 = reporter.ms["BM_ShadowMask/0"], mFull = reporter.ms["BM_ShadowMask/1"];
+  if (m16 > 0) std::printf("shadow mask: 1/16 %.2f ms vs full resolution %.2f ms (%.2fx)\n", m16, mFull, mFull / m16);
+  const double post = reporter.ms["BM_PostChain/0"], postStereo = reporter.ms["BM_PostChain/1"];
+  if (post > 0)
+    std::printf("post chain 1280x720: %.2f ms, with stereo conversion %.2f ms (talk: 12.25 ms on the PS3's SPUs)\n", post,
+                postStereo);
+  const double v1 = reporter.ms["BM_SplitScreen/1"], v4 = reporter.ms["BM_SplitScreen/4"];
+  if (v1 > 0) std::printf("split screen: 4 viewports %.2f ms vs 1 viewport %.2f ms (%.2fx)\n", v4, v1, v4 / v1);
+  benchmark::Shutdown();
+  return 0;
+}
