@@ -34,6 +34,33 @@ std::vector<ObjectMotion> objectMotions(const Scene& scene, const SceneMeshes& m
 
 }  // namespace
 
+ViewSettings frameViewSettings(const FrameSettings& s, const AdaptationState& adaptation, ExposureSettings& exposure) {
+  exposure = s.exposure;
+  exposure.preExposureKey = preExposureKeyFor(s.format);
+  ViewSettings view;
+  view.format = s.format;
+  view.raster = s.raster;
+  view.preExposure = s.preExpose ? preExposureScale(adaptation, exposure) : 1.0;
+  return view;
+}
+
+FrameShadowing baseShadowing(const FrameSettings& s, const SceneLighting* lighting, const std::vector<DrawItem>& items) {
+  FrameShadowing sh;
+  sh.dynamicById = lighting ? lighting->dynamicById : dynamicByObjectId(items);
+  sh.mask = s.mask;
+  sh.fullResolutionMask = s.fullResolutionMask;
+  sh.proxyBias = s.proxy.bias;
+  if (lighting && lighting->haveLightmap) sh.lightmap = &lighting->lightmap;
+  return sh;
+}
+
+std::vector<DrawItem> dynamicItems(const std::vector<DrawItem>& items) {
+  std::vector<DrawItem> out;
+  for (const DrawItem& it : items)
+    if (it.dynamic) out.push_back(it);
+  return out;
+}
+
 void applyClipEffects(FrameSettings& s, const ClipEffects& e) {
   s.cascades.shadowDistanceM = e.shadowDistanceM;
   if (e.bloom) {
@@ -107,17 +134,10 @@ void renderFrame(RenderedFrame& out, const Scene& scene, const SceneMeshes& mesh
 
   // Shadow work every view of the frame shares: done once, before the first view.
   FrameShadowing& sh = out.shadowing;
-  sh = FrameShadowing{};
-  sh.dynamicById = lighting ? lighting->dynamicById : dynamicByObjectId(out.pose.items);
-  sh.mask = settings.mask;
-  sh.fullResolutionMask = settings.fullResolutionMask;
-  sh.proxyBias = settings.proxy.bias;
+  sh = baseShadowing(settings, lighting, out.pose.items);
   if (plan.runs(Pass::ShadowCascades)) {
     const auto t = Clock::now();
-    std::vector<DrawItem> casters;
-    for (const DrawItem& it : out.pose.items)
-      if (it.dynamic) casters.push_back(it);
-    buildCascades(out.cascades, cam, scene.sun.direction, casters, settings.cascades);
+    buildCascades(out.cascades, cam, scene.sun.direction, dynamicItems(out.pose.items), settings.cascades);
     sh.cascades = &out.cascades;
     plan[Pass::ShadowCascades].ms = msSince(t);
   }
@@ -127,15 +147,10 @@ void renderFrame(RenderedFrame& out, const Scene& scene, const SceneMeshes& mesh
     sh.proxyMap = &out.proxyMap;
     plan[Pass::ProxyShadowMap].ms = msSince(t);
   }
-  if (lighting && lighting->haveLightmap) sh.lightmap = &lighting->lightmap;
   const bool shadowed = sh.cascades || sh.proxyMap || sh.lightmap;
 
-  ExposureSettings exposure = settings.exposure;
-  exposure.preExposureKey = preExposureKeyFor(settings.format);
-  ViewSettings view;
-  view.format = settings.format;
-  view.raster = settings.raster;
-  view.preExposure = settings.preExpose ? preExposureScale(adaptation, exposure) : 1.0;
+  ExposureSettings exposure;
+  ViewSettings view = frameViewSettings(settings, adaptation, exposure);
   view.shadowing = shadowed ? &sh : nullptr;
   renderView(out.center, scene, out.pose.items, cam, view);
   plan[Pass::Rasterize].ms = out.center.times.rasterMs;

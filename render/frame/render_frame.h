@@ -48,6 +48,14 @@ struct SceneLighting {
   std::vector<std::uint8_t> dynamicById;  // objectId -> dynamic
 };
 
+// The pieces every view of a frame shares (render_frame.cpp and split_screen.cpp): the view
+// settings with this frame's pre-exposure (`exposure` gets the exposure settings used), the
+// shadow inputs before this frame's maps (mask settings, proxy bias, lightmap, dynamic ids),
+// and the dynamic draw items (the cascades' casters).
+ViewSettings frameViewSettings(const FrameSettings& s, const AdaptationState& adaptation, ExposureSettings& exposure);
+FrameShadowing baseShadowing(const FrameSettings& s, const SceneLighting* lighting, const std::vector<DrawItem>& items);
+std::vector<DrawItem> dynamicItems(const std::vector<DrawItem>& items);
+
 // Adds what the clip's `effects` key asks for to `s`: its shadow distance, and the post
 // effects it turns on (bloom with its threshold and intensity, the grade's look LUT, MLAA,
 // motion blur). Effects already on in `s` stay on.

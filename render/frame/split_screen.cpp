@@ -53,34 +53,23 @@ void renderSplitFrame(SplitFrame& out, const Scene& scene, const SceneMeshes& me
     p.radiusM += spread;  // one map for every viewport: same texel count, larger texels when they spread
     renderProxyShadowMap(out.proxyMap, lighting->proxies, scene.sun.direction, centroid, p);
   }
-  std::vector<DrawItem> casters;
-  for (const DrawItem& it : out.pose.items)
-    if (it.dynamic) casters.push_back(it);
+  const std::vector<DrawItem> casters = dynamicItems(out.pose.items);
   out.sharedMs = msSince(t);
 
   t = Clock::now();
   out.views.resize(std::size_t(count));
   out.cascades.resize(std::size_t(count));
-  out.shadowing.assign(std::size_t(count), FrameShadowing{});
-  ExposureSettings exposure = settings.exposure;
-  exposure.preExposureKey = preExposureKeyFor(settings.format);
-  ViewSettings view;
-  view.format = settings.format;
-  view.raster = settings.raster;
-  view.preExposure = settings.preExpose ? preExposureScale(adaptation, exposure) : 1.0;
+  out.shadowing.assign(std::size_t(count), baseShadowing(settings, lighting, out.pose.items));
+  ExposureSettings exposure;
+  ViewSettings view = frameViewSettings(settings, adaptation, exposure);
   out.buffer.create(height, width, CV_32FC3);
   for (int v = 0; v < count; ++v) {
     FrameShadowing& sh = out.shadowing[std::size_t(v)];
-    sh.mask = settings.mask;
-    sh.fullResolutionMask = settings.fullResolutionMask;
-    sh.proxyBias = settings.proxy.bias;
-    if (lighting) sh.dynamicById = lighting->dynamicById;
     if (plan.runs(Pass::ShadowCascades)) {
       buildCascades(out.cascades[std::size_t(v)], out.cameras[std::size_t(v)], scene.sun.direction, casters, settings.cascades);
       sh.cascades = &out.cascades[std::size_t(v)];
     }
     if (proxies) sh.proxyMap = &out.proxyMap;
-    if (lighting && lighting->haveLightmap) sh.lightmap = &lighting->lightmap;
     view.shadowing = (sh.cascades || sh.proxyMap || sh.lightmap) ? &sh : nullptr;
     renderView(out.views[std::size_t(v)], scene, out.pose.items, out.cameras[std::size_t(v)], view);
     out.views[std::size_t(v)].buffer.copyTo(out.buffer(out.cells[std::size_t(v)]));

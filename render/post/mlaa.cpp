@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace s3d {
@@ -44,9 +45,10 @@ float lineHeight(int dl, int dr, float x, float len) {
 
 // Edge flags and run processing along one axis. `edge(i, j)`: an edge before pixel i of line j
 // (between line j-1 and j). `cross(i, j)`: a crossing edge at the start of position i in line j.
-// Writes toward weights: wBefore[j][i] (pixel in line j blends with line j-1) and wAfter[j-1][i].
-template <class EdgeFn, class CrossFn>
-void runsOfLine(int j, int length, const MlaaSettings& s, EdgeFn edge, CrossFn cross, float* wBefore, float* wAfterPrev) {
+// Writes the weights wBefore(i) (pixel i of line j takes line j-1's colour) and wAfterPrev(i)
+// (pixel i of line j-1 takes line j's colour).
+template <class EdgeFn, class CrossFn, class BeforeFn, class AfterFn>
+void runsOfLine(int j, int length, const MlaaSettings& s, EdgeFn edge, CrossFn cross, BeforeFn wBefore, AfterFn wAfterPrev) {
   int i = 0;
   while (i < length) {
     if (!edge(i, j)) {
@@ -65,8 +67,8 @@ void runsOfLine(int j, int length, const MlaaSettings& s, EdgeFn edge, CrossFn c
     for (int k = start; k < end; ++k) {
       const Areas a = areaOf(lineHeight(dl, dr, float(k - start), len), lineHeight(dl, dr, float(k - start + 1), len));
       // Above the edge = in line j-1: that pixel takes the colour of line j by `above`.
-      if (wAfterPrev) wAfterPrev[k] = std::max(wAfterPrev[k], a.above);
-      wBefore[k] = std::max(wBefore[k], a.below);
+      wAfterPrev(k) = std::max(wAfterPrev(k), a.above);
+      wBefore(k) = std::max(wBefore(k), a.below);
     }
   }
 }
@@ -76,49 +78,63 @@ void runsOfLine(int j, int length, const MlaaSettings& s, EdgeFn edge, CrossFn c
 long long mlaa(cv::Mat& out, const cv::Mat& rgb, const MlaaSettings& s) {
   CV_Assert(rgb.type() == CV_32FC3 && out.data != rgb.data);
   const int w = rgb.cols, h = rgb.rows;
-  cv::Mat L(h, w, CV_32F);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) L.at<float>(y, x) = luma(rgb.at<cv::Vec3f>(y, x));
-  auto lumaAt = [&](int x, int y) { return L.at<float>(y, x); };
-  // top(x, y): edge between (x, y-1) and (x, y); left(x, y): between (x-1, y) and (x, y).
-  auto top = [&](int x, int y) { return y > 0 && y < h && x >= 0 && x < w && std::abs(lumaAt(x, y) - lumaAt(x, y - 1)) >= s.threshold; };
-  auto left = [&](int x, int y) { return x > 0 && x < w && y >= 0 && y < h && std::abs(lumaAt(x, y) - lumaAt(x - 1, y)) >= s.threshold; };
-  // Weights: up/down/leftW/rightW = share of the neighbour's colour each pixel takes.
+  // Edge flags: topE(y, x) between (x, y-1) and (x, y); leftE(y, x) between (x-1, y) and (x, y).
+  cv::Mat L(h, w, CV_32F), topE(h, w, CV_8U), leftE(h, w, CV_8U);
+  tbb::parallel_for(0, h, [&](int y) {
+    const cv::Vec3f* c = rgb.ptr<cv::Vec3f>(y);
+    float* l = L.ptr<float>(y);
+    for (int x = 0; x < w; ++x) l[x] = luma(c[x]);
+  });
+  tbb::parallel_for(0, h, [&](int y) {
+    const float* l = L.ptr<float>(y);
+    const float* above = y > 0 ? L.ptr<float>(y - 1) : nullptr;
+    std::uint8_t* t = topE.ptr<std::uint8_t>(y);
+    std::uint8_t* le = leftE.ptr<std::uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      t[x] = above && std::abs(l[x] - above[x]) >= s.threshold;
+      le[x] = x > 0 && std::abs(l[x] - l[x - 1]) >= s.threshold;
+    }
+  });
+  auto top = [&](int x, int y) { return y >= 0 && y < h && x >= 0 && x < w && topE.at<std::uint8_t>(y, x); };
+  auto left = [&](int x, int y) { return x >= 0 && x < w && y >= 0 && y < h && leftE.at<std::uint8_t>(y, x); };
+  // Weights: the share of a neighbour's colour each pixel takes (up, down, left, right).
   cv::Mat up = cv::Mat::zeros(h, w, CV_32F), down = cv::Mat::zeros(h, w, CV_32F);
   cv::Mat lw = cv::Mat::zeros(h, w, CV_32F), rw = cv::Mat::zeros(h, w, CV_32F);
-  // Horizontal edges, line j = row y: row y writes up(row y) and down(row y-1): one writer per row.
+  // Horizontal edges, line j = row y: row y writes up(row y) and down(row y-1): one writer per element.
   tbb::parallel_for(1, h, [&](int y) {
     runsOfLine(
-        y, w, s, [&](int x, int yy) { return top(x, yy); }, [&](int x, int yy) { return left(x, yy); }, up.ptr<float>(y),
-        down.ptr<float>(y - 1));
+        y, w, s, [&](int x, int yy) { return top(x, yy); }, [&](int x, int yy) { return left(x, yy); },
+        [&](int x) -> float& { return up.at<float>(y, x); }, [&](int x) -> float& { return down.at<float>(y - 1, x); });
   });
-  // Vertical edges, line j = column x: transpose into per-column buffers, then write back.
-  std::vector<std::vector<float>> colBefore(std::size_t(w), std::vector<float>(std::size_t(h), 0.0f));
-  std::vector<std::vector<float>> colAfter(std::size_t(w), std::vector<float>(std::size_t(h), 0.0f));
+  // Vertical edges, line j = column x: column x writes lw(column x) and rw(column x-1).
   tbb::parallel_for(1, w, [&](int x) {
     runsOfLine(
         x, h, s, [&](int y, int xx) { return left(xx, y); }, [&](int y, int xx) { return top(xx, y); },
-        colBefore[std::size_t(x)].data(), colAfter[std::size_t(x - 1)].data());
+        [&](int y) -> float& { return lw.at<float>(y, x); }, [&](int y) -> float& { return rw.at<float>(y, x - 1); });
   });
-  for (int x = 0; x < w; ++x)
-    for (int y = 0; y < h; ++y) {
-      lw.at<float>(y, x) = colBefore[std::size_t(x)][std::size_t(y)];
-      rw.at<float>(y, x) = colAfter[std::size_t(x)][std::size_t(y)];
-    }
   out.create(h, w, CV_32FC3);
-  long long changed = 0;
-  for (int y = 0; y < h; ++y)
+  std::vector<long long> changedRows(std::size_t(h), 0);
+  tbb::parallel_for(0, h, [&](int y) {
+    const cv::Vec3f* c = rgb.ptr<cv::Vec3f>(y);
+    const cv::Vec3f* cu = rgb.ptr<cv::Vec3f>(std::max(0, y - 1));
+    const cv::Vec3f* cd = rgb.ptr<cv::Vec3f>(std::min(h - 1, y + 1));
+    const float *wu = up.ptr<float>(y), *wd = down.ptr<float>(y), *wl = lw.ptr<float>(y), *wr = rw.ptr<float>(y);
+    cv::Vec3f* o = out.ptr<cv::Vec3f>(y);
     for (int x = 0; x < w; ++x) {
-      const cv::Vec3f c = rgb.at<cv::Vec3f>(y, x);
-      cv::Vec3f o = c;
-      const float wu = up.at<float>(y, x), wd = down.at<float>(y, x), wl = lw.at<float>(y, x), wr = rw.at<float>(y, x);
-      if (wu > 0) o += wu * (rgb.at<cv::Vec3f>(y - 1, x) - c);
-      if (wd > 0) o += wd * (rgb.at<cv::Vec3f>(y + 1, x) - c);
-      if (wl > 0) o += wl * (rgb.at<cv::Vec3f>(y, x - 1) - c);
-      if (wr > 0) o += wr * (rgb.at<cv::Vec3f>(y, x + 1) - c);
-      out.at<cv::Vec3f>(y, x) = o;
-      changed += (wu > 0 || wd > 0 || wl > 0 || wr > 0);
+      cv::Vec3f v = c[x];
+      const bool any = wu[x] > 0 || wd[x] > 0 || wl[x] > 0 || wr[x] > 0;
+      if (any) {
+        if (wu[x] > 0) v += wu[x] * (cu[x] - c[x]);
+        if (wd[x] > 0) v += wd[x] * (cd[x] - c[x]);
+        if (wl[x] > 0) v += wl[x] * (c[x - 1] - c[x]);
+        if (wr[x] > 0) v += wr[x] * (c[x + 1] - c[x]);
+        ++changedRows[std::size_t(y)];
+      }
+      o[x] = v;
     }
+  });
+  long long changed = 0;
+  for (long long n : changedRows) changed += n;
   return changed;
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace s3d {
 namespace {
@@ -28,8 +29,8 @@ long long objectVelocity(cv::Mat& velocity, const GBuffer& g, const Camera& now,
   const cv::Matx44d toClip = viewToClip(prev) * worldToView(prev);
   const double W = fullWidth(prev), H = prev.height;
   (void)now;  // pixel positions are the current camera's by construction
-  long long moving = 0;
-  for (int y = 0; y < g.depth.rows; ++y) {
+  std::vector<long long> movingRows(std::size_t(g.depth.rows), 0);
+  tbb::parallel_for(0, g.depth.rows, [&](int y) {
     const int* id = g.objectId.ptr<int>(y);
     const cv::Vec3f* p = g.position.ptr<cv::Vec3f>(y);
     cv::Vec2f* v = velocity.ptr<cv::Vec2f>(y);
@@ -43,9 +44,11 @@ long long objectVelocity(cv::Mat& velocity, const GBuffer& g, const Camera& now,
       const cv::Vec2f d(float(x + 0.5 - px), float(y + 0.5 - py));
       if (!std::isfinite(d[0]) || !std::isfinite(d[1])) continue;
       v[x] = d;
-      ++moving;
+      ++movingRows[std::size_t(y)];
     }
-  }
+  });
+  long long moving = 0;
+  for (long long n : movingRows) moving += n;
   return moving;
 }
 

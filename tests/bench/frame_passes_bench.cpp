@@ -6,6 +6,7 @@
 // Run: build/tests/s3d_frame_bench   (built, not run by ctest)
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -14,6 +15,7 @@
 #include <tbb/global_control.h>
 
 #include "render/frame/render_frame.h"
+#include "time_reporter.h"
 #include "render/frame/split_screen.h"
 #include "render/scene/clip_parser.h"
 #include "stereo/reproject.h"
@@ -53,11 +55,18 @@ const Clip& clip(const char* name) {
 
 std::map<std::string, double> g_figures;  // printed after the run
 
+// Frame kFrame of the track with every feature, after frame kFrame - 1 (so exposure and the
+// motion have a history).
+void renderTrack(RenderedFrame& f, const Clip& c, AdaptationState& a) {
+  renderFrame(f, c.scene, c.meshes, kFrame - 1, c.settings, a, &c.lighting);
+  renderFrame(f, c.scene, c.meshes, kFrame, c.settings, a, &c.lighting);
+}
+
 void BM_TrackFrameAllFeatures(benchmark::State& state) {
   const Clip& c = clip("track.json");
   AdaptationState a;
   RenderedFrame f;
-  renderFrame(f, c.scene, c.meshes, kFrame - 1, c.settings, a, &c.lighting);
+  renderTrack(f, c, a);
   std::array<double, kPassCount> sum{};
   int n = 0;
   for (auto _ : state) {
@@ -90,7 +99,7 @@ void BM_ShadowMask(benchmark::State& state) {
   const Clip& c = clip("track.json");
   AdaptationState a;
   RenderedFrame f;
-  renderFrame(f, c.scene, c.meshes, kFrame, c.settings, a, &c.lighting);
+  renderTrack(f, c, a);
   const bool full = state.range(0) == 1;
   cv::Mat mask, edge, reference;
   ShadowMaskStats st;
@@ -134,7 +143,7 @@ void BM_PostChain(benchmark::State& state) {
   const Clip& c = clip("track.json");
   AdaptationState a;
   RenderedFrame f;
-  renderFrame(f, c.scene, c.meshes, kFrame, c.settings, a, &c.lighting);
+  renderTrack(f, c, a);
   const bool withStereo = state.range(0) == 1;
   const Camera& cam = f.pose.camera;
   StereoRig rig;
@@ -178,16 +187,6 @@ BENCHMARK(BM_ProxyShadowMap256)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_PostChain)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SplitScreen)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-class TimeReporter : public benchmark::ConsoleReporter {
- public:
-  std::map<std::string, double> ms;
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs)
-      if (r.run_type == Run::RT_Iteration || r.aggregate_name == "median")
-        ms[r.run_name.function_name + (r.run_name.args.empty() ? "" : "/" + r.run_name.args)] = r.GetAdjustedRealTime();
-    ConsoleReporter::ReportRuns(runs);
-  }
-};
 
 }  // namespace
 

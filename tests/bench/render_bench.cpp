@@ -14,6 +14,7 @@
 #include <tbb/global_control.h>
 
 #include "render/frame/render_frame.h"
+#include "time_reporter.h"
 #include "render/scene/clip_parser.h"
 #include "stereo/reproject.h"
 
@@ -87,16 +88,6 @@ BENCHMARK(BM_RenderCenter)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRe
 BENCHMARK(BM_RenderTrueEyes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ConvertCenter)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-class TimeReporter : public benchmark::ConsoleReporter {
- public:
-  std::map<std::string, double> ms;  // the last (median when repeated) real time per benchmark
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs)
-      if (r.run_type == Run::RT_Iteration || r.aggregate_name == "median")
-        ms[r.run_name.function_name + "/" + r.run_name.args] = r.GetAdjustedRealTime();
-    ConsoleReporter::ReportRuns(runs);
-  }
-};
 
 }  // namespace
 

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "render/frame/render_frame.h"
-#include "render/scene/clip_parser.h"
+#include "small_clip.h"
 
 namespace s3d {
 namespace {
@@ -20,17 +20,7 @@ FrameSettings everything() {
   return s;
 }
 
-Scene clip(const std::string& instances) {
-  return parseClip(R"({
-    "frames": {"first": 0, "last": 3, "fps": 24},
-    "render": {"width": 96, "height": 54},
-    "camera": {"fov": 60, "near": 0.1, "far": 500, "path": {"type": "fixed", "position": [0, -12, 6], "lookAt": [0, 0, 0]}},
-    "sun": {"direction": [0.3, -0.2, 1], "color": [1, 1, 1], "intensity": 3},
-    "sky": {"zenith": [0.2, 0.4, 0.8], "horizon": [0.7, 0.8, 0.9], "intensity": 1},
-    "materials": [{"name": "m", "albedo": [0.5, 0.5, 0.5]}],
-    "splines": [{"name": "loop", "closed": true, "points": [[-20, -20, 0], [20, -20, 0], [20, 20, 0], [-20, 20, 0]]}],
-    "instances": [)" + instances + "]}", "passes.json");
-}
+Scene clip(const std::string& instances) { return testing::smallClip(instances); }
 
 const char* kGround = R"({"name": "ground", "primitive": {"type": "plane", "size": [80, 80]}, "material": "m"})";
 const char* kBox = R"({"name": "box", "primitive": {"type": "box", "size": [2, 2, 3]}, "material": "m", "transform": {"translate": [3, 0, 1.5]}})";

@@ -10,23 +10,15 @@
 #include <filesystem>
 #include <unistd.h>
 
-#include "render/scene/clip_parser.h"
+#include "small_clip.h"
 
 namespace s3d {
 namespace {
 
 Scene boxOnGround(double boxX = 0) {
-  return parseClip(R"({
-    "frames": {"first": 0, "last": 0, "fps": 24},
-    "render": {"width": 64, "height": 36},
-    "camera": {"fov": 60, "near": 0.1, "far": 500, "path": {"type": "fixed", "position": [0, -12, 6], "lookAt": [0, 0, 0]}},
-    "sun": {"direction": [0.3, -0.2, 1], "color": [1, 1, 1], "intensity": 3},
-    "sky": {"zenith": [0.2, 0.4, 0.8], "horizon": [0.7, 0.8, 0.9], "intensity": 1},
-    "materials": [{"name": "m", "albedo": [0.5, 0.5, 0.5]}],
-    "instances": [{"name": "ground", "primitive": {"type": "plane", "size": [40, 40]}, "material": "m"},
-                  {"name": "box", "primitive": {"type": "box", "size": [2, 2, 3]}, "material": "m",
-                   "transform": {"translate": [)" + std::to_string(boxX) + R"(, 0, 1.5]}}]})",
-                   "lightmap.json");
+  return testing::smallClip(R"({"name": "ground", "primitive": {"type": "plane", "size": [40, 40]}, "material": "m"},
+                               {"name": "box", "primitive": {"type": "box", "size": [2, 2, 3]}, "material": "m",
+                                "transform": {"translate": [)" + std::to_string(boxX) + ", 0, 1.5]}}");
 }
 
 LightmapSettings small() {
