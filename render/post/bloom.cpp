@@ -1,9 +1,11 @@
 #include "render/post/bloom.h"
 
 #include <opencv2/imgproc.hpp>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace s3d {
@@ -11,10 +13,11 @@ namespace s3d {
 bool addBloom(cv::Mat& exposed, const BloomSettings& s) {
   CV_Assert(exposed.type() == CV_32FC3);
   cv::Mat high(exposed.size(), CV_32FC3);
-  bool any = false;
-  for (int y = 0; y < exposed.rows; ++y) {
+  std::vector<std::uint8_t> anyRow(std::size_t(exposed.rows), 0);
+  tbb::parallel_for(0, exposed.rows, [&](int y) {
     const cv::Vec3f* in = exposed.ptr<cv::Vec3f>(y);
     cv::Vec3f* out = high.ptr<cv::Vec3f>(y);
+    bool any = false;
     for (int x = 0; x < exposed.cols; ++x)
       for (int c = 0; c < 3; ++c) {
         const float v = in[x][c];
@@ -22,8 +25,9 @@ bool addBloom(cv::Mat& exposed, const BloomSettings& s) {
         out[x][c] = h;
         any |= h > 0;
       }
-  }
-  if (!any) return false;
+    anyRow[std::size_t(y)] = any;
+  });
+  if (std::find(anyRow.begin(), anyRow.end(), 1) == anyRow.end()) return false;
   std::vector<cv::Mat> chain{high};
   for (int l = 0; l < std::max(1, s.levels) && chain.back().cols >= 4 && chain.back().rows >= 4; ++l) {
     cv::Mat down;

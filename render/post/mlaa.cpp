@@ -43,34 +43,42 @@ float lineHeight(int dl, int dr, float x, float len) {
   return dr * 0.5f * (x / len);
 }
 
-// Edge flags and run processing along one axis. `edge(i, j)`: an edge before pixel i of line j
-// (between line j-1 and j). `cross(i, j)`: a crossing edge at the start of position i in line j.
-// Writes the weights wBefore(i) (pixel i of line j takes line j-1's colour) and wAfterPrev(i)
-// (pixel i of line j-1 takes line j's colour).
-template <class EdgeFn, class CrossFn, class BeforeFn, class AfterFn>
-void runsOfLine(int j, int length, const MlaaSettings& s, EdgeFn edge, CrossFn cross, BeforeFn wBefore, AfterFn wAfterPrev) {
-  int i = 0;
-  while (i < length) {
-    if (!edge(i, j)) {
-      ++i;
-      continue;
+// The weights of the edges along rows of `along` (along(y, x): an edge between rows y-1 and y
+// at column x), whose crossing edges are `cross` (cross(y, x): an edge before column x in row
+// y). Row y's runs write before(y, .) (pixels of row y take row y-1's colour) and
+// afterPrev(y-1, .) (pixels of row y-1 take row y's colour): one writer per element, so rows run
+// in parallel. The vertical edges are the same problem on the transposed planes.
+void runWeights(cv::Mat& before, cv::Mat& afterPrev, const cv::Mat& along, const cv::Mat& cross, const MlaaSettings& s) {
+  const int h = along.rows, w = along.cols;
+  before = cv::Mat::zeros(h, w, CV_32F);
+  afterPrev = cv::Mat::zeros(h, w, CV_32F);
+  tbb::parallel_for(1, h, [&](int y) {
+    const std::uint8_t* e = along.ptr<std::uint8_t>(y);
+    const std::uint8_t* crossHere = cross.ptr<std::uint8_t>(y);
+    const std::uint8_t* crossPrev = cross.ptr<std::uint8_t>(y - 1);
+    float* wb = before.ptr<float>(y);
+    float* wa = afterPrev.ptr<float>(y - 1);
+    int i = 0;
+    while (i < w) {
+      if (!e[i]) {
+        ++i;
+        continue;
+      }
+      const int start = i;
+      while (i < w && e[i] && i - start < s.maxRun) ++i;
+      const int end = i;  // run [start, end)
+      const float len = float(end - start);
+      // A crossing edge at an end in the row before (y-1): the silhouette steps there (+1); in this row: -1.
+      auto step = [&](int at) { return at >= w ? 0 : crossPrev[at] ? 1 : crossHere[at] ? -1 : 0; };
+      const int dl = step(start), dr = step(end);
+      if (!dl && !dr) continue;
+      for (int k = start; k < end; ++k) {
+        const Areas a = areaOf(lineHeight(dl, dr, float(k - start), len), lineHeight(dl, dr, float(k - start + 1), len));
+        wa[k] = std::max(wa[k], a.above);  // above the edge: row y-1 takes row y's colour
+        wb[k] = std::max(wb[k], a.below);
+      }
     }
-    const int start = i;
-    while (i < length && edge(i, j) && i - start < s.maxRun) ++i;
-    const int end = i;  // run [start, end)
-    const float len = float(end - start);
-    // Crossing edge at the start: in the line before (j-1) -> the silhouette steps there (+1),
-    // in this line (j) -> -1.
-    const int dl = cross(start, j - 1) ? 1 : cross(start, j) ? -1 : 0;
-    const int dr = cross(end, j - 1) ? 1 : cross(end, j) ? -1 : 0;
-    if (!dl && !dr) continue;
-    for (int k = start; k < end; ++k) {
-      const Areas a = areaOf(lineHeight(dl, dr, float(k - start), len), lineHeight(dl, dr, float(k - start + 1), len));
-      // Above the edge = in line j-1: that pixel takes the colour of line j by `above`.
-      wAfterPrev(k) = std::max(wAfterPrev(k), a.above);
-      wBefore(k) = std::max(wBefore(k), a.below);
-    }
-  }
+  });
 }
 
 }  // namespace
@@ -95,23 +103,15 @@ long long mlaa(cv::Mat& out, const cv::Mat& rgb, const MlaaSettings& s) {
       le[x] = x > 0 && std::abs(l[x] - l[x - 1]) >= s.threshold;
     }
   });
-  auto top = [&](int x, int y) { return y >= 0 && y < h && x >= 0 && x < w && topE.at<std::uint8_t>(y, x); };
-  auto left = [&](int x, int y) { return x >= 0 && x < w && y >= 0 && y < h && leftE.at<std::uint8_t>(y, x); };
   // Weights: the share of a neighbour's colour each pixel takes (up, down, left, right).
-  cv::Mat up = cv::Mat::zeros(h, w, CV_32F), down = cv::Mat::zeros(h, w, CV_32F);
-  cv::Mat lw = cv::Mat::zeros(h, w, CV_32F), rw = cv::Mat::zeros(h, w, CV_32F);
-  // Horizontal edges, line j = row y: row y writes up(row y) and down(row y-1): one writer per element.
-  tbb::parallel_for(1, h, [&](int y) {
-    runsOfLine(
-        y, w, s, [&](int x, int yy) { return top(x, yy); }, [&](int x, int yy) { return left(x, yy); },
-        [&](int x) -> float& { return up.at<float>(y, x); }, [&](int x) -> float& { return down.at<float>(y - 1, x); });
-  });
-  // Vertical edges, line j = column x: column x writes lw(column x) and rw(column x-1).
-  tbb::parallel_for(1, w, [&](int x) {
-    runsOfLine(
-        x, h, s, [&](int y, int xx) { return left(xx, y); }, [&](int y, int xx) { return top(xx, y); },
-        [&](int y) -> float& { return lw.at<float>(y, x); }, [&](int y) -> float& { return rw.at<float>(y, x - 1); });
-  });
+  cv::Mat up, down, lw, rw;
+  runWeights(up, down, topE, leftE, s);
+  cv::Mat leftT, topT, lwT, rwT;
+  cv::transpose(leftE, leftT);
+  cv::transpose(topE, topT);
+  runWeights(lwT, rwT, leftT, topT, s);
+  cv::transpose(lwT, lw);
+  cv::transpose(rwT, rw);
   out.create(h, w, CV_32FC3);
   std::vector<long long> changedRows(std::size_t(h), 0);
   tbb::parallel_for(0, h, [&](int y) {

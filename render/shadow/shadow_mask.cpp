@@ -13,59 +13,38 @@ namespace {
 
 constexpr int kBlock = 4;
 
-struct BlockSample {
-  float value;
-  int cascade;
-  bool spread;  // depths of the block cross a cascade boundary or spread widely
+struct BlockGrid {
+  int w, h;    // pixels
+  int bw, bh;  // blocks
+  cv::Rect rect(int b) const {
+    const int x0 = (b % bw) * kBlock, y0 = (b / bw) * kBlock;
+    return {x0, y0, std::min(kBlock, w - x0), std::min(kBlock, h - y0)};
+  }
 };
 
-BlockSample sampleBlock(const GBuffer& g, const Cascades& c, const ShadowMaskSettings& s, int bx, int by) {
-  const int w = g.depth.cols, h = g.depth.rows;
-  const int x0 = bx * kBlock, y0 = by * kBlock, x1 = std::min(w, x0 + kBlock), y1 = std::min(h, y0 + kBlock);
-  const int cx = std::min(x0 + kBlock / 2, w - 1), cy = std::min(y0 + kBlock / 2, h - 1);
+// The low-resolution sample of block b: the test at its center pixel, its cascade, and whether
+// its depths cross a cascade boundary or spread widely.
+void sampleBlock(ShadowMaskScratch& m, const GBuffer& g, const Cascades& c, const ShadowMaskSettings& s,
+                 const BlockGrid& grid, int b) {
+  const cv::Rect r = grid.rect(b);
+  const int cx = std::min(r.x + kBlock / 2, grid.w - 1), cy = std::min(r.y + kBlock / 2, grid.h - 1);
   float zMin = std::numeric_limits<float>::infinity(), zMax = -zMin;
-  for (int y = y0; y < y1; ++y) {
+  for (int y = r.y; y < r.y + r.height; ++y) {
     const float* z = g.depth.ptr<float>(y);
-    for (int x = x0; x < x1; ++x) {
+    for (int x = r.x; x < r.x + r.width; ++x) {
       zMin = std::min(zMin, z[x]);
       zMax = std::max(zMax, z[x]);
     }
   }
-  BlockSample b;
-  b.value = pixelShadowVisibility(g, c, cx, cy);
-  b.cascade = cascadeIndex(c, g.depth.at<float>(cy, cx));
+  m.blockValue[std::size_t(b)] = pixelShadowVisibility(g, c, cx, cy);
+  m.blockCascade[std::size_t(b)] = cascadeIndex(c, g.depth.at<float>(cy, cx));
   const int cMin = cascadeIndex(c, zMin), cMax = cascadeIndex(c, zMax);
-  b.spread = cMin != cMax || (cMin >= 0 && zMax - zMin > s.depthSpread * zMin);
-  return b;
+  m.blockSpread[std::size_t(b)] = cMin != cMax || (cMin >= 0 && zMax - zMin > s.depthSpread * zMin);
 }
 
-// One pass of the depth-aware blur along (dx, dy) over the edge pixels of rows [y0, y1).
-void blurPass(cv::Mat& dst, const cv::Mat& src, const cv::Mat& edge, const cv::Mat& depth, const ShadowMaskSettings& s,
-              const std::vector<float>& gauss, int dx, int dy, int y0, int y1) {
-  const int w = src.cols, h = src.rows, r = s.blurRadiusPx;
-  for (int y = y0; y < y1; ++y) {
-    const std::uint8_t* e = edge.ptr<std::uint8_t>(y);
-    const float* zp = depth.ptr<float>(y);
-    const float* in = src.ptr<float>(y);
-    float* out = dst.ptr<float>(y);
-    for (int x = 0; x < w; ++x) {
-      if (!e[x] || !std::isfinite(zp[x])) {
-        out[x] = in[x];
-        continue;
-      }
-      double sum = 0, wsum = 0;
-      for (int k = -r; k <= r; ++k) {
-        const int qx = x + k * dx, qy = y + k * dy;
-        if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-        const float zq = depth.at<float>(qy, qx);
-        if (!std::isfinite(zq)) continue;  // sky takes no part in a surface's blur
-        const double wq = gauss[std::size_t(k + r)] / (s.blurEpsM + std::abs(zp[x] - zq));
-        sum += wq * src.at<float>(qy, qx);
-        wsum += wq;
-      }
-      out[x] = float(sum / wsum);  // the center tap alone gives wsum > 0
-    }
-  }
+// One tap of the depth-aware blur: the weight of q for p, 0 for sky.
+inline double blurWeight(const std::vector<float>& gauss, int k, float zp, float zq, float eps) {
+  return std::isfinite(zq) ? gauss[std::size_t(k)] / (eps + std::abs(zp - zq)) : 0.0;
 }
 
 template <class F>
@@ -86,33 +65,44 @@ float pixelShadowVisibility(const GBuffer& g, const Cascades& c, int x, int y) {
 
 ShadowMaskStats deferredShadowMask(cv::Mat& mask, cv::Mat& edgePixels, const GBuffer& g, const Cascades& c,
                                    const ShadowMaskSettings& s) {
+  ShadowMaskScratch scratch;
+  return deferredShadowMask(mask, edgePixels, scratch, g, c, s);
+}
+
+ShadowMaskStats deferredShadowMask(cv::Mat& mask, cv::Mat& edgePixels, ShadowMaskScratch& m, const GBuffer& g,
+                                   const Cascades& c, const ShadowMaskSettings& s) {
   assert(!c.maps.empty());
-  const int w = g.depth.cols, h = g.depth.rows;
-  const int bw = (w + kBlock - 1) / kBlock, bh = (h + kBlock - 1) / kBlock;
-  std::vector<BlockSample> blocks(std::size_t(bw) * bh);
-  tbb::parallel_for(0, bh, [&](int by) {
-    for (int bx = 0; bx < bw; ++bx) blocks[std::size_t(by) * bw + bx] = sampleBlock(g, c, s, bx, by);
+  const BlockGrid grid{g.depth.cols, g.depth.rows, (g.depth.cols + kBlock - 1) / kBlock, (g.depth.rows + kBlock - 1) / kBlock};
+  const int blocks = grid.bw * grid.bh;
+  m.blockValue.resize(std::size_t(blocks));
+  m.blockCascade.resize(std::size_t(blocks));
+  m.blockSpread.resize(std::size_t(blocks));
+  m.blockEdge.resize(std::size_t(blocks));
+  tbb::parallel_for(0, grid.bh, [&](int by) {
+    for (int bx = 0; bx < grid.bw; ++bx) sampleBlock(m, g, c, s, grid, by * grid.bw + bx);
   });
 
-  mask.create(h, w, CV_32F);
-  edgePixels.create(h, w, CV_8U);
-  std::vector<std::uint8_t> isEdge(blocks.size());
-  tbb::parallel_for(0, bh, [&](int by) {
-    for (int bx = 0; bx < bw; ++bx) {
-      const BlockSample& b = blocks[std::size_t(by) * bw + bx];
-      bool accepted = (b.value == 0 || b.value == 1) && !b.spread;
-      for (int ny = std::max(0, by - 1); accepted && ny <= std::min(bh - 1, by + 1); ++ny)
-        for (int nx = std::max(0, bx - 1); accepted && nx <= std::min(bw - 1, bx + 1); ++nx) {
-          const BlockSample& n = blocks[std::size_t(ny) * bw + nx];
-          accepted = n.value == b.value && n.cascade == b.cascade;
+  // Accept or re-evaluate each block (the 3x3 test), fill the mask and the per-pixel edge mask.
+  mask.create(g.depth.size(), CV_32F);
+  edgePixels.create(g.depth.size(), CV_8U);
+  tbb::parallel_for(0, grid.bh, [&](int by) {
+    for (int bx = 0; bx < grid.bw; ++bx) {
+      const int b = by * grid.bw + bx;
+      const float v = m.blockValue[std::size_t(b)];
+      const int cascade = m.blockCascade[std::size_t(b)];
+      bool accepted = (v == 0 || v == 1) && !m.blockSpread[std::size_t(b)];
+      for (int ny = std::max(0, by - 1); accepted && ny <= std::min(grid.bh - 1, by + 1); ++ny)
+        for (int nx = std::max(0, bx - 1); accepted && nx <= std::min(grid.bw - 1, bx + 1); ++nx) {
+          const std::size_t n = std::size_t(ny * grid.bw + nx);
+          accepted = m.blockValue[n] == v && m.blockCascade[n] == cascade;
         }
-      isEdge[std::size_t(by) * bw + bx] = !accepted;
-      const int x0 = bx * kBlock, y0 = by * kBlock, x1 = std::min(w, x0 + kBlock), y1 = std::min(h, y0 + kBlock);
-      for (int y = y0; y < y1; ++y) {
-        float* m = mask.ptr<float>(y);
+      m.blockEdge[std::size_t(b)] = !accepted;
+      const cv::Rect r = grid.rect(b);
+      for (int y = r.y; y < r.y + r.height; ++y) {
+        float* out = mask.ptr<float>(y);
         std::uint8_t* e = edgePixels.ptr<std::uint8_t>(y);
-        for (int x = x0; x < x1; ++x) {
-          m[x] = accepted ? b.value : pixelShadowVisibility(g, c, x, y);
+        for (int x = r.x; x < r.x + r.width; ++x) {
+          out[x] = accepted ? v : pixelShadowVisibility(g, c, x, y);
           e[x] = accepted ? 0 : 1;
         }
       }
@@ -120,24 +110,65 @@ ShadowMaskStats deferredShadowMask(cv::Mat& mask, cv::Mat& edgePixels, const GBu
   });
 
   ShadowMaskStats stats;
-  stats.pixels = (long long)w * h;
-  stats.blocks = (long long)blocks.size();
-  for (int by = 0; by < bh; ++by)
-    for (int bx = 0; bx < bw; ++bx)
-      if (isEdge[std::size_t(by) * bw + bx]) {
-        ++stats.edgeBlocks;
-        stats.reevaluatedPixels += (long long)(std::min(w, bx * kBlock + kBlock) - bx * kBlock) *
-                                   (std::min(h, by * kBlock + kBlock) - by * kBlock);
-      }
+  stats.pixels = (long long)g.depth.total();
+  stats.blocks = blocks;
+  m.edgeBlocks.clear();
+  for (int b = 0; b < blocks; ++b)
+    if (m.blockEdge[std::size_t(b)]) {
+      m.edgeBlocks.push_back(b);
+      stats.reevaluatedPixels += grid.rect(b).area();
+    }
+  stats.edgeBlocks = (long long)m.edgeBlocks.size();
+  if (!s.blur || s.blurRadiusPx <= 0 || m.edgeBlocks.empty()) return stats;
 
-  if (s.blur && s.blurRadiusPx > 0 && stats.edgeBlocks > 0) {
-    std::vector<float> gauss(std::size_t(2 * s.blurRadiusPx + 1));
-    for (int k = -s.blurRadiusPx; k <= s.blurRadiusPx; ++k)
-      gauss[std::size_t(k + s.blurRadiusPx)] = std::exp(-0.5f * float(k * k) / (s.blurSigmaPx * s.blurSigmaPx));
-    cv::Mat tmp(h, w, CV_32F);
-    parallelRows(h, 16, [&](int y0, int y1) { blurPass(tmp, mask, edgePixels, g.depth, s, gauss, 1, 0, y0, y1); });
-    parallelRows(h, 16, [&](int y0, int y1) { blurPass(mask, tmp, edgePixels, g.depth, s, gauss, 0, 1, y0, y1); });
-  }
+  // The two-pass blur, on the edge blocks' pixels only. Pass 1 writes `horizontal` at edge
+  // pixels from the mask; pass 2 writes the mask at edge pixels from `horizontal` where the tap
+  // is an edge pixel and from the (unchanged there) mask where it is not: no pixel is read
+  // after it is written, so the order of the blocks does not matter.
+  const int r = s.blurRadiusPx;
+  std::vector<float> gauss(std::size_t(2 * r + 1));
+  for (int k = -r; k <= r; ++k) gauss[std::size_t(k + r)] = std::exp(-0.5f * float(k * k) / (s.blurSigmaPx * s.blurSigmaPx));
+  m.horizontal.create(g.depth.size(), CV_32F);
+  const int count = int(m.edgeBlocks.size());
+  tbb::parallel_for(0, count, [&](int i) {
+    const cv::Rect rc = grid.rect(m.edgeBlocks[std::size_t(i)]);
+    for (int y = rc.y; y < rc.y + rc.height; ++y) {
+      const float* z = g.depth.ptr<float>(y);
+      const float* in = mask.ptr<float>(y);
+      float* out = m.horizontal.ptr<float>(y);
+      for (int x = rc.x; x < rc.x + rc.width; ++x) {
+        if (!std::isfinite(z[x])) {
+          out[x] = in[x];
+          continue;
+        }
+        double sum = 0, wsum = 0;
+        for (int k = std::max(-r, -x); k <= std::min(r, grid.w - 1 - x); ++k) {
+          const double w = blurWeight(gauss, k + r, z[x], z[x + k], s.blurEpsM);
+          sum += w * in[x + k];
+          wsum += w;
+        }
+        out[x] = float(sum / wsum);  // the center tap alone gives wsum > 0
+      }
+    }
+  });
+  tbb::parallel_for(0, count, [&](int i) {
+    const cv::Rect rc = grid.rect(m.edgeBlocks[std::size_t(i)]);
+    for (int y = rc.y; y < rc.y + rc.height; ++y) {
+      for (int x = rc.x; x < rc.x + rc.width; ++x) {
+        const float zp = g.depth.at<float>(y, x);
+        if (!std::isfinite(zp)) continue;
+        double sum = 0, wsum = 0;
+        for (int k = std::max(-r, -y); k <= std::min(r, grid.h - 1 - y); ++k) {
+          const int qy = y + k;
+          const double w = blurWeight(gauss, k + r, zp, g.depth.at<float>(qy, x), s.blurEpsM);
+          const float q = edgePixels.at<std::uint8_t>(qy, x) ? m.horizontal.at<float>(qy, x) : mask.at<float>(qy, x);
+          sum += w * q;
+          wsum += w;
+        }
+        mask.at<float>(y, x) = float(sum / wsum);
+      }
+    }
+  });
   return stats;
 }
 

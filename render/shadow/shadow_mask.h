@@ -16,6 +16,9 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstdint>
+#include <vector>
+
 #include "render/raster/gbuffer.h"
 #include "render/shadow/cascades.h"
 
@@ -36,6 +39,16 @@ struct ShadowMaskStats {
   double reevaluatedShare() const { return pixels ? double(reevaluatedPixels) / double(pixels) : 0.0; }
 };
 
+// Working memory of deferredShadowMask, kept from frame to frame so that steady-state frames
+// allocate nothing (page faults cost more than the mask on this VM).
+struct ShadowMaskScratch {
+  std::vector<float> blockValue;
+  std::vector<int> blockCascade;
+  std::vector<std::uint8_t> blockSpread, blockEdge;
+  std::vector<int> edgeBlocks;  // indices of the edge blocks, in order
+  cv::Mat horizontal;           // CV_32F: the first blur pass, valid on edge pixels only
+};
+
 // The visibility of one G-buffer pixel (the per-pixel PCF test in its cascade; see above).
 float pixelShadowVisibility(const GBuffer& g, const Cascades& c, int x, int y);
 
@@ -45,6 +58,8 @@ float pixelShadowVisibility(const GBuffer& g, const Cascades& c, int x, int y);
 // the result is identical for any thread count.
 ShadowMaskStats deferredShadowMask(cv::Mat& mask, cv::Mat& edgePixels, const GBuffer& g, const Cascades& c,
                                    const ShadowMaskSettings& s = {});
+ShadowMaskStats deferredShadowMask(cv::Mat& mask, cv::Mat& edgePixels, ShadowMaskScratch& scratch, const GBuffer& g,
+                                   const Cascades& c, const ShadowMaskSettings& s = {});
 
 // The reference: pixelShadowVisibility at every pixel (CV_32F, (re)allocated).
 void fullResolutionShadowMask(cv::Mat& mask, const GBuffer& g, const Cascades& c);

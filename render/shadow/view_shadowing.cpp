@@ -4,7 +4,6 @@
 
 #include <chrono>
 
-#include "render/shadow/shadow_proxies.h"
 
 namespace s3d {
 namespace {
@@ -31,7 +30,7 @@ void shadowView(ViewShadowing& out, const GBuffer& g, const FrameShadowing& f) {
       out.edgePixels.setTo(1);
       out.stats.pixels = out.stats.reevaluatedPixels = (long long)g.depth.total();
     } else {
-      out.stats = deferredShadowMask(out.mask, out.edgePixels, g, *f.cascades, f.mask);
+      out.stats = deferredShadowMask(out.mask, out.edgePixels, out.maskScratch, g, *f.cascades, f.mask);
     }
     out.maskMs = msSince(t);
   }
@@ -41,6 +40,7 @@ void shadowView(ViewShadowing& out, const GBuffer& g, const FrameShadowing& f) {
     return;
   }
   t = Clock::now();
+  if (out.sunVisibility.data == out.mask.data) out.sunVisibility.release();  // was shared with the mask
   out.sunVisibility.create(g.depth.size(), CV_32F);
   if (f.lightmap) {
     out.bounce.create(g.depth.size(), CV_32FC3);

@@ -31,6 +31,7 @@ struct ViewShadowing {
   cv::Mat sunVisibility;     // CV_32F, empty when nothing shadows
   cv::Mat bounce;            // CV_32FC3 irradiance, empty without a lightmap
   ShadowMaskStats stats;
+  ShadowMaskScratch maskScratch;
   double maskMs = 0, staticMs = 0;
 };
 

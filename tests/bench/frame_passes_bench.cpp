@@ -3,11 +3,13 @@
 // of each pass, the shadow mask's share of re-evaluated pixels and its error against the
 // full-resolution mask, the cost of 4 split-screen viewports against 1 (clips/split4.json),
 // and the post chain at 1280x720 against the talk's 12.25 ms on the PS3's SPUs.
-// Run: build/tests/s3d_frame_bench   (built, not run by ctest)
+// Run: build/tests/s3d_frame_bench   (built, not run by ctest); S3D_THREADS=1 for one worker
 #include <benchmark/benchmark.h>
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
+#include <memory>
 #include <map>
 #include <string>
 
@@ -191,6 +193,10 @@ BENCHMARK(BM_SplitScreen)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->UseRea
 }  // namespace
 
 int main(int argc, char** argv) {
+  // S3D_THREADS=1: one worker, so that the CPU column is the work itself on a shared machine.
+  std::unique_ptr<tbb::global_control> threads;
+  if (const char* t = std::getenv("S3D_THREADS"))
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(std::atoi(t)));
   benchmark::Initialize(&argc, argv);
   TimeReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);

@@ -1,14 +1,14 @@
 #pragma once
 // A small clip for the shadow and pass tests: a fixed camera over the origin, a sun at about
 // 70 degrees, one grey material "m", a 40 m square loop "loop" for animations, and the given
-// instances (JSON text of the array's elements).
+// instances (JSON text of the array's elements) and extra top-level keys (JSON text, may be empty).
 #include <string>
 
 #include "render/scene/clip_parser.h"
 
 namespace s3d::testing {
 
-inline Scene smallClip(const std::string& instances) {
+inline Scene smallClip(const std::string& instances, const std::string& extraKeys = "") {
   return parseClip(R"({
     "frames": {"first": 0, "last": 3, "fps": 24},
     "render": {"width": 96, "height": 54},
@@ -17,7 +17,7 @@ inline Scene smallClip(const std::string& instances) {
     "sky": {"zenith": [0.2, 0.4, 0.8], "horizon": [0.7, 0.8, 0.9], "intensity": 1},
     "materials": [{"name": "m", "albedo": [0.5, 0.5, 0.5]}],
     "splines": [{"name": "loop", "closed": true, "points": [[-20, -20, 0], [20, -20, 0], [20, 20, 0], [-20, 20, 0]]}],
-    "instances": [)" + instances + "]}",
+    "instances": [)" + instances + "]" + (extraKeys.empty() ? "" : ", " + extraKeys) + "}",
                    "small.json");
 }
 
