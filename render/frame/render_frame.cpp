@@ -168,7 +168,6 @@ void renderFrame(RenderedFrame& out, const Scene& scene, const SceneMeshes& mesh
   plan[Pass::Exposure].ms = msSince(t);
 
   const PostSettings& post = settings.post;
-  out.post = PostResult{};
   if (post.motionBlur || post.bloom || post.grade || post.mlaa) {
     cv::Mat shownVelocity;
     if (plan.runs(Pass::MotionBlur)) {
@@ -179,7 +178,7 @@ void renderFrame(RenderedFrame& out, const Scene& scene, const SceneMeshes& mesh
       shownVelocity = out.velocity.colRange(cam.overscanPx, cam.overscanPx + cam.width);
       plan[Pass::MotionBlur].ms = msSince(t);
     }
-    runPostChain(out.post, shown, out.exposure.bufferExposure, shownVelocity.empty() ? nullptr : &shownVelocity, post);
+    runPostChain(out.post, out.postScratch, shown, out.exposure.bufferExposure, shownVelocity.empty() ? nullptr : &shownVelocity, post);
     plan[Pass::MotionBlur].ms += out.post.motionBlurMs;
     plan[Pass::Bloom].ms = out.post.bloomMs;
     if (plan.runs(Pass::Bloom) && !out.post.bloomHadSource) plan[Pass::Bloom] = {false, "no pixel above the threshold this frame", 0};
@@ -187,6 +186,7 @@ void renderFrame(RenderedFrame& out, const Scene& scene, const SceneMeshes& mesh
     plan[Pass::ColorGrade].ms = out.post.gradeMs;
     plan[Pass::Mlaa].ms = out.post.mlaaMs;
   } else {
+    out.post = PostResult{};
     plan[Pass::ToneMap].why = "the display image, written by the caller (no post effect on)";
   }
 

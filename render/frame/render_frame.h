@@ -84,6 +84,7 @@ struct RenderedFrame {
   FrameShadowing shadowing;            // what every view of the frame shares
   cv::Mat velocity;                    // CV_32FC2 center view motion (with motion blur)
   PostResult post;                     // post.display: the display image (empty without post)
+  PostScratch postScratch;             // the post chain's working memory, kept from frame to frame
 };
 
 // The camera of the true eye at offset k (-0.5 left, +0.5 right) for a center camera: same

@@ -11,8 +11,14 @@
 namespace s3d {
 
 bool addBloom(cv::Mat& exposed, const BloomSettings& s) {
+  BloomScratch scratch;
+  return addBloom(exposed, scratch, s);
+}
+
+bool addBloom(cv::Mat& exposed, BloomScratch& m, const BloomSettings& s) {
   CV_Assert(exposed.type() == CV_32FC3);
-  cv::Mat high(exposed.size(), CV_32FC3);
+  m.high.create(exposed.size(), CV_32FC3);
+  cv::Mat& high = m.high;
   std::vector<std::uint8_t> anyRow(std::size_t(exposed.rows), 0);
   tbb::parallel_for(0, exposed.rows, [&](int y) {
     const cv::Vec3f* in = exposed.ptr<cv::Vec3f>(y);
@@ -28,22 +34,26 @@ bool addBloom(cv::Mat& exposed, const BloomSettings& s) {
     anyRow[std::size_t(y)] = any;
   });
   if (std::find(anyRow.begin(), anyRow.end(), 1) == anyRow.end()) return false;
-  std::vector<cv::Mat> chain{high};
-  for (int l = 0; l < std::max(1, s.levels) && chain.back().cols >= 4 && chain.back().rows >= 4; ++l) {
-    cv::Mat down;
-    cv::pyrDown(chain.back(), down);
-    chain.push_back(down);
+  // The chain: level 0 is the high-pass, each next level pyrDown of the previous.
+  int levels = 0;
+  for (cv::Size sz = high.size(); levels < std::max(1, s.levels) && sz.width >= 4 && sz.height >= 4;
+       sz = cv::Size((sz.width + 1) / 2, (sz.height + 1) / 2))
+    ++levels;
+  m.chain.resize(std::size_t(levels) + 1);
+  m.up.resize(std::size_t(levels) + 1);
+  m.chain[0] = high;
+  for (int l = 1; l <= levels; ++l) cv::pyrDown(m.chain[std::size_t(l) - 1], m.chain[std::size_t(l)]);
+  // Summed back up: acc_l = pyrUp(acc_{l+1}) + chain_l, from the coarsest to level 1, then to full size.
+  cv::Mat* acc = &m.chain[std::size_t(levels)];
+  for (int l = levels - 1; l >= 1; --l) {
+    cv::pyrUp(*acc, m.up[std::size_t(l)], m.chain[std::size_t(l)].size());
+    cv::add(m.up[std::size_t(l)], m.chain[std::size_t(l)], m.up[std::size_t(l)]);
+    acc = &m.up[std::size_t(l)];
   }
-  cv::Mat acc = chain.back();
-  for (std::size_t l = chain.size() - 1; l-- > 1;) {
-    cv::Mat up;
-    cv::pyrUp(acc, up, chain[l].size());
-    acc = up + chain[l];
-  }
-  cv::Mat full;
-  cv::pyrUp(acc, full, exposed.size());
-  const float w = s.intensity / float(std::max<std::size_t>(1, chain.size() - 1));
-  cv::scaleAdd(full, w, exposed, exposed);
+  if (levels == 0) high.copyTo(m.full);  // an image under 4 px: no chain
+  else cv::pyrUp(*acc, m.full, exposed.size());
+  const float w = s.intensity / float(std::max(1, levels));
+  cv::scaleAdd(m.full, w, exposed, exposed);
   return true;
 }
 

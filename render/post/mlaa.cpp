@@ -50,8 +50,10 @@ float lineHeight(int dl, int dr, float x, float len) {
 // in parallel. The vertical edges are the same problem on the transposed planes.
 void runWeights(cv::Mat& before, cv::Mat& afterPrev, const cv::Mat& along, const cv::Mat& cross, const MlaaSettings& s) {
   const int h = along.rows, w = along.cols;
-  before = cv::Mat::zeros(h, w, CV_32F);
-  afterPrev = cv::Mat::zeros(h, w, CV_32F);
+  before.create(h, w, CV_32F);
+  afterPrev.create(h, w, CV_32F);
+  before.setTo(0);
+  afterPrev.setTo(0);
   tbb::parallel_for(1, h, [&](int y) {
     const std::uint8_t* e = along.ptr<std::uint8_t>(y);
     const std::uint8_t* crossHere = cross.ptr<std::uint8_t>(y);
@@ -84,10 +86,18 @@ void runWeights(cv::Mat& before, cv::Mat& afterPrev, const cv::Mat& along, const
 }  // namespace
 
 long long mlaa(cv::Mat& out, const cv::Mat& rgb, const MlaaSettings& s) {
+  MlaaScratch scratch;
+  return mlaa(out, rgb, scratch, s);
+}
+
+long long mlaa(cv::Mat& out, const cv::Mat& rgb, MlaaScratch& m, const MlaaSettings& s) {
   CV_Assert(rgb.type() == CV_32FC3 && out.data != rgb.data);
   const int w = rgb.cols, h = rgb.rows;
   // Edge flags: topE(y, x) between (x, y-1) and (x, y); leftE(y, x) between (x-1, y) and (x, y).
-  cv::Mat L(h, w, CV_32F), topE(h, w, CV_8U), leftE(h, w, CV_8U);
+  m.luma.create(h, w, CV_32F);
+  m.top.create(h, w, CV_8U);
+  m.left.create(h, w, CV_8U);
+  cv::Mat &L = m.luma, &topE = m.top, &leftE = m.left;
   tbb::parallel_for(0, h, [&](int y) {
     const cv::Vec3f* c = rgb.ptr<cv::Vec3f>(y);
     float* l = L.ptr<float>(y);
@@ -104,14 +114,13 @@ long long mlaa(cv::Mat& out, const cv::Mat& rgb, const MlaaSettings& s) {
     }
   });
   // Weights: the share of a neighbour's colour each pixel takes (up, down, left, right).
-  cv::Mat up, down, lw, rw;
+  cv::Mat &up = m.up, &down = m.down, &lw = m.lw, &rw = m.rw;
   runWeights(up, down, topE, leftE, s);
-  cv::Mat leftT, topT, lwT, rwT;
-  cv::transpose(leftE, leftT);
-  cv::transpose(topE, topT);
-  runWeights(lwT, rwT, leftT, topT, s);
-  cv::transpose(lwT, lw);
-  cv::transpose(rwT, rw);
+  cv::transpose(leftE, m.leftT);
+  cv::transpose(topE, m.topT);
+  runWeights(m.lwT, m.rwT, m.leftT, m.topT, s);
+  cv::transpose(m.lwT, lw);
+  cv::transpose(m.rwT, rw);
   out.create(h, w, CV_32FC3);
   std::vector<long long> changedRows(std::size_t(h), 0);
   tbb::parallel_for(0, h, [&](int y) {

@@ -19,8 +19,14 @@ struct MlaaSettings {
   int maxRun = 32;         // longest edge run followed, pixels
 };
 
+// Working memory of mlaa, kept from frame to frame (fresh pages cost more than the filter here).
+struct MlaaScratch {
+  cv::Mat luma, top, left, up, down, lw, rw, leftT, topT, lwT, rwT;
+};
+
 // Anti-aliases `rgb` (CV_32FC3, display-encoded values in [0, 1]) into `out` (allocated;
 // must not alias rgb). Returns the number of pixels changed.
 long long mlaa(cv::Mat& out, const cv::Mat& rgb, const MlaaSettings& s = {});
+long long mlaa(cv::Mat& out, const cv::Mat& rgb, MlaaScratch& scratch, const MlaaSettings& s = {});
 
 }  // namespace s3d

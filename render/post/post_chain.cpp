@@ -31,44 +31,49 @@ float srgbEncode(float v) {
 
 }  // namespace
 
-void runPostChain(PostResult& out, const cv::Mat& buffer, double bufferExposure, const cv::Mat* velocity,
-                  const PostSettings& s) {
+void runPostChain(PostResult& out, PostScratch& m, const cv::Mat& buffer, double bufferExposure,
+                  const cv::Mat* velocity, const PostSettings& s) {
+  cv::Mat display = std::move(out.display);  // keeps its pages
   out = PostResult{};
   auto t = Clock::now();
-  cv::Mat hdr;
+  const cv::Mat* hdr = &buffer;
   if (s.motionBlur && velocity) {
-    motionBlur(hdr, buffer, *velocity, s.motion);
+    motionBlur(m.blurred, buffer, *velocity, s.motion);
+    hdr = &m.blurred;
     out.motionBlurMs = msSince(t);
-  } else {
-    hdr = buffer;
   }
   t = Clock::now();
-  cv::Mat exposed = hdr * bufferExposure;
+  hdr->convertTo(m.exposed, CV_32F, bufferExposure);
   if (s.bloom) {
-    out.bloomHadSource = addBloom(exposed, s.bloomSettings);
+    out.bloomHadSource = addBloom(m.exposed, m.bloom, s.bloomSettings);
     out.bloomMs = msSince(t);
   }
   t = Clock::now();
-  cv::Mat display = toneMapImage(exposed, 1.0, s.curve);
-  tbb::parallel_for(0, display.rows, [&](int y) {
-    cv::Vec3f* p = display.ptr<cv::Vec3f>(y);
-    for (int x = 0; x < display.cols; ++x)
-      for (int c = 0; c < 3; ++c) p[x][c] = srgbEncode(p[x][c]);
+  cv::Mat& img = m.exposed;  // tone mapped and sRGB-encoded in place
+  tbb::parallel_for(0, img.rows, [&](int y) {
+    float* p = img.ptr<float>(y);
+    for (int x = 0; x < img.cols * 3; ++x) {
+      const float v = p[x];
+      const float mapped = s.curve == ToneCurve::Reinhard ? (v > 0 ? (std::isinf(v) ? 1.0f : v / (1.0f + v)) : 0.0f)
+                                                          : float(toneMap(v, s.curve));
+      p[x] = srgbEncode(mapped);  // NaN -> 0
+    }
   });
   out.toneMapMs = msSince(t);
   if (s.grade) {
     t = Clock::now();
-    applyLut(display, s.lut);
+    applyLut(img, s.lut);
     out.gradeMs = msSince(t);
   }
+  const cv::Mat* final = &img;
   if (s.mlaa) {
     t = Clock::now();
-    cv::Mat aa;
-    out.mlaaPixels = mlaa(aa, display, s.mlaaSettings);
-    display = aa;
+    out.mlaaPixels = mlaa(m.antialiased, img, m.mlaa, s.mlaaSettings);
+    final = &m.antialiased;
     out.mlaaMs = msSince(t);
   }
-  display.convertTo(out.display, CV_8UC3, 255.0);  // rounds to nearest, saturates
+  final->convertTo(display, CV_8UC3, 255.0);  // rounds to nearest, saturates
+  out.display = std::move(display);
 }
 
 }  // namespace s3d

@@ -27,8 +27,15 @@ struct PostSettings {
   MlaaSettings mlaaSettings;
 };
 
+// Working memory of the chain, kept from frame to frame.
+struct PostScratch {
+  cv::Mat blurred, exposed, antialiased;
+  BloomScratch bloom;
+  MlaaScratch mlaa;
+};
+
 struct PostResult {
-  cv::Mat display;  // CV_8UC3, RGB order, sRGB
+  cv::Mat display;  // CV_8UC3, RGB order, sRGB (reused from call to call)
   double motionBlurMs = 0, bloomMs = 0, toneMapMs = 0, gradeMs = 0, mlaaMs = 0;
   bool bloomHadSource = false;
   long long mlaaPixels = 0;
@@ -36,7 +43,7 @@ struct PostResult {
 
 // `buffer` (CV_32FC3, s * radiance, the shown columns), `bufferExposure` = k / s > 0,
 // `velocity` CV_32FC2 of buffer's size or null (no motion blur then).
-void runPostChain(PostResult& out, const cv::Mat& buffer, double bufferExposure, const cv::Mat* velocity,
-                  const PostSettings& s);
+void runPostChain(PostResult& out, PostScratch& scratch, const cv::Mat& buffer, double bufferExposure,
+                  const cv::Mat* velocity, const PostSettings& s);
 
 }  // namespace s3d

@@ -156,10 +156,11 @@ void BM_PostChain(benchmark::State& state) {
   std::vector<EyeResult> out;
   cv::Mat rgba;
   PostResult post;
+  PostScratch scratch;
   for (auto _ : state) {
     const LogLuminance m = averageLogLuminance(f.center.buffer);
     benchmark::DoNotOptimize(m.average);
-    runPostChain(post, f.center.buffer, f.exposure.bufferExposure, &f.velocity, c.settings.post);
+    runPostChain(post, scratch, f.center.buffer, f.exposure.bufferExposure, &f.velocity, c.settings.post);
     if (withStereo) {
       cv::cvtColor(f.center.buffer, rgba, cv::COLOR_RGB2RGBA);
       reproject(out, rgba, f.center.gbuffer.depth, {}, rig, eyes, cam.width, {});
