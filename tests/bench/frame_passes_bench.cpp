@@ -105,10 +105,13 @@ void BM_ShadowMask(benchmark::State& state) {
   const bool full = state.range(0) == 1;
   cv::Mat mask, edge, reference;
   ShadowMaskStats st;
-  for (auto _ : state) {
+  ShadowMaskScratch scratch;
+  auto once = [&] {
     if (full) fullResolutionShadowMask(mask, f.center.gbuffer, f.cascades);
-    else st = deferredShadowMask(mask, edge, f.center.gbuffer, f.cascades, c.settings.mask);
-  }
+    else st = deferredShadowMask(mask, edge, scratch, f.center.gbuffer, f.cascades, c.settings.mask);
+  };
+  once();  // first touch of the pages
+  for (auto _ : state) once();
   if (full) return;
   fullResolutionShadowMask(reference, f.center.gbuffer, f.cascades);
   const ShadowMaskError e = compareShadowMasks(mask, reference);
@@ -157,7 +160,7 @@ void BM_PostChain(benchmark::State& state) {
   cv::Mat rgba;
   PostResult post;
   PostScratch scratch;
-  for (auto _ : state) {
+  auto once = [&] {
     const LogLuminance m = averageLogLuminance(f.center.buffer);
     benchmark::DoNotOptimize(m.average);
     runPostChain(post, scratch, f.center.buffer, f.exposure.bufferExposure, &f.velocity, c.settings.post);
@@ -165,7 +168,9 @@ void BM_PostChain(benchmark::State& state) {
       cv::cvtColor(f.center.buffer, rgba, cv::COLOR_RGB2RGBA);
       reproject(out, rgba, f.center.gbuffer.depth, {}, rig, eyes, cam.width, {});
     }
-  }
+  };
+  once();  // first touch of the pages
+  for (auto _ : state) once();
   state.counters["motionBlurMs"] = post.motionBlurMs;
   state.counters["bloomMs"] = post.bloomMs;
   state.counters["toneMapMs"] = post.toneMapMs;

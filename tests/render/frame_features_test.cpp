@@ -19,11 +19,7 @@ const char* kScene = R"({"name": "ground", "primitive": {"type": "plane", "size"
   {"name": "car", "primitive": {"type": "car"}, "material": "m", "animation": {"follow": "loop", "speed": 10, "start": 60}})";
 
 FrameSettings everything() {
-  FrameSettings s;
-  s.width = 120;
-  s.height = 66;
-  s.shadows = s.staticShadows = s.lightmaps = true;
-  s.post.bloom = s.post.mlaa = s.post.grade = s.post.motionBlur = true;
+  FrameSettings s = testing::everyFeature(120, 66);
   s.post.lut = lookLut(1.1f, 1.1f, 1.0f);
   s.post.bloomSettings.threshold = 0.5f;
   s.lightmap.bakeShadowResolution = 1024;

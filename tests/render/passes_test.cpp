@@ -11,14 +11,7 @@
 namespace s3d {
 namespace {
 
-FrameSettings everything() {
-  FrameSettings s;
-  s.width = 96;
-  s.height = 54;
-  s.shadows = s.staticShadows = s.lightmaps = true;
-  s.post.bloom = s.post.mlaa = s.post.grade = s.post.motionBlur = true;
-  return s;
-}
+FrameSettings everything() { return testing::everyFeature(); }
 
 Scene clip(const std::string& instances) { return testing::smallClip(instances); }
 

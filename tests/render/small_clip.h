@@ -4,6 +4,7 @@
 // instances (JSON text of the array's elements) and extra top-level keys (JSON text, may be empty).
 #include <string>
 
+#include "render/frame/render_frame.h"
 #include "render/scene/clip_parser.h"
 
 namespace s3d::testing {
@@ -19,6 +20,16 @@ inline Scene smallClip(const std::string& instances, const std::string& extraKey
     "splines": [{"name": "loop", "closed": true, "points": [[-20, -20, 0], [20, -20, 0], [20, 20, 0], [-20, 20, 0]]}],
     "instances": [)" + instances + "]" + (extraKeys.empty() ? "" : ", " + extraKeys) + "}",
                    "small.json");
+}
+
+// Frame settings with every shadow and post feature on, at a small size.
+inline FrameSettings everyFeature(int width = 96, int height = 54) {
+  FrameSettings s;
+  s.width = width;
+  s.height = height;
+  s.shadows = s.staticShadows = s.lightmaps = true;
+  s.post.bloom = s.post.mlaa = s.post.grade = s.post.motionBlur = true;
+  return s;
 }
 
 }  // namespace s3d::testing
