@@ -160,10 +160,14 @@ void BM_PostChain(benchmark::State& state) {
   cv::Mat rgba;
   PostResult post;
   PostScratch scratch;
+  // Frame 24 has no pixel above the clip's bloom threshold (the floodlights are behind the
+  // camera): a lower threshold here so that the chain's bloom does its full work.
+  PostSettings settings = c.settings.post;
+  settings.bloomSettings.threshold = 0.5f;
   auto once = [&] {
     const LogLuminance m = averageLogLuminance(f.center.buffer);
     benchmark::DoNotOptimize(m.average);
-    runPostChain(post, scratch, f.center.buffer, f.exposure.bufferExposure, &f.velocity, c.settings.post);
+    runPostChain(post, scratch, f.center.buffer, f.exposure.bufferExposure, &f.velocity, settings);
     if (withStereo) {
       cv::cvtColor(f.center.buffer, rgba, cv::COLOR_RGB2RGBA);
       reproject(out, rgba, f.center.gbuffer.depth, {}, rig, eyes, cam.width, {});
@@ -176,6 +180,7 @@ void BM_PostChain(benchmark::State& state) {
   state.counters["toneMapMs"] = post.toneMapMs;
   state.counters["gradeMs"] = post.gradeMs;
   state.counters["mlaaMs"] = post.mlaaMs;
+  state.counters["bloomRan"] = post.bloomHadSource;
 }
 
 void BM_SplitScreen(benchmark::State& state) {
