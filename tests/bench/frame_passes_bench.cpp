@@ -64,6 +64,18 @@ void renderTrack(RenderedFrame& f, const Clip& c, AdaptationState& a) {
   renderFrame(f, c.scene, c.meshes, kFrame, c.settings, a, &c.lighting);
 }
 
+// That frame, rendered once for the benchmarks that work on its G-buffer and buffer (kept in
+// place for the whole run: its shadow inputs point into it).
+const RenderedFrame& trackFrame() {
+  static const RenderedFrame* f = [] {
+    auto* r = new RenderedFrame;
+    AdaptationState a;
+    renderTrack(*r, clip("track.json"), a);
+    return r;
+  }();
+  return *f;
+}
+
 void BM_TrackFrameAllFeatures(benchmark::State& state) {
   const Clip& c = clip("track.json");
   AdaptationState a;
@@ -99,9 +111,7 @@ void BM_TrackFrameNoShadowsNoPost(benchmark::State& state) {
 // The mask alone on the frame's G-buffer: the 1/16 mask against the full-resolution one.
 void BM_ShadowMask(benchmark::State& state) {
   const Clip& c = clip("track.json");
-  AdaptationState a;
-  RenderedFrame f;
-  renderTrack(f, c, a);
+  const RenderedFrame& f = trackFrame();
   const bool full = state.range(0) == 1;
   cv::Mat mask, edge, reference;
   ShadowMaskStats st;
@@ -146,9 +156,7 @@ void BM_ProxyShadowMap256(benchmark::State& state) {
 // and the stereo conversion of the center view into both eyes.
 void BM_PostChain(benchmark::State& state) {
   const Clip& c = clip("track.json");
-  AdaptationState a;
-  RenderedFrame f;
-  renderTrack(f, c, a);
+  const RenderedFrame& f = trackFrame();
   const bool withStereo = state.range(0) == 1;
   const Camera& cam = f.pose.camera;
   StereoRig rig;
