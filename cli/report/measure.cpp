@@ -161,7 +161,8 @@ double measureSetting(SweepFrame& f, const cv::Mat& color, const cv::Mat& refere
 }  // namespace
 
 std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& meshes, const std::vector<int>& frames,
-                                        const FrameSettings& base, const std::vector<SweepSetting>& settings,
+                                        const FrameSettings& base, const SceneLighting* lighting,
+                                        const std::vector<SweepSetting>& settings,
                                         const std::function<void(int, int)>& progress) {
   // The render configurations; the first, the default's, renders the truth too.
   std::vector<std::unique_ptr<RenderConfig>> configs;
@@ -174,11 +175,20 @@ std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& m
       cfg->setting = settings[i];
       cfg->frame = base;
       cfg->frame.format = settings[i].format;
-      cfg->frame.truth = configs.empty();
+      cfg->frame.probeLookup = settings[i].probeLookup;
+      cfg->frame.fullResolutionMask = settings[i].fullResolutionMask;
+      // The true eyes of this lighting: rendered by its configuration at the default format
+      // and threads (one-axis sweeps always have it).
+      cfg->frame.truth = settings[i].format == SweepSetting{}.format && settings[i].threads == SweepSetting{}.threads;
       configs.push_back(std::move(cfg));
     }
     configOf[i] = c;
   }
+
+  std::vector<size_t> truthOf(settings.size());
+  for (size_t i = 0; i < settings.size(); ++i)
+    for (size_t c = 0; c < configs.size(); ++c)
+      if (configs[c]->frame.truth && sameLighting(configs[c]->setting, settings[i])) truthOf[i] = c;
 
   std::vector<std::vector<double>> convertMs(settings.size());
   std::vector<std::array<ErrorSums, kErrorClassCount>> sums(settings.size());
@@ -187,25 +197,35 @@ std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& m
   for (int frame : frames) {
     for (auto& cfg : configs) {
       const auto limit = limitThreads(threadsOf(cfg->setting));
-      renderFrame(cfg->rendered, scene, meshes, frame, cfg->frame, cfg->adaptation);
+      renderFrame(cfg->rendered, scene, meshes, frame, cfg->frame, cfg->adaptation, lighting);
       const ViewTimes& t = cfg->rendered.center.times;
-      cfg->rasterShadeMs.push_back(t.rasterMs + t.shadeMs);
+      cfg->rasterShadeMs.push_back(t.rasterMs + t.shadowMs + t.shadeMs);
       cfg->storeMs.push_back(t.storeMs);
     }
+    // Per lighting: the true eyes and the frame's conversion input (the reference, configs[0],
+    // gives the rig, the depth and the display exposure).
     const RenderedFrame& ref = configs[0]->rendered;
-    SweepFrame f;
-    f.frame = frame;
-    f.depth = ref.center.gbuffer.depth;
-    f.rig = stereoRigOf(ref.pose.camera, scene.stereo);
-    f.outWidth = ref.pose.camera.width;
-    f.exposure = ref.exposure.exposure;
-    f.truth = {displayScale(sceneRadianceRgba(*ref.left, ref.exposure.preExposure), f.exposure, frame),
-               displayScale(sceneRadianceRgba(*ref.right, ref.exposure.preExposure), f.exposure, frame)};
     std::vector<cv::Mat> colors(configs.size());  // the center view as each configuration stores it
     for (size_t c = 0; c < configs.size(); ++c)
       colors[c] = halfQuantized(sceneRadianceRgba(configs[c]->rendered.center, configs[c]->rendered.exposure.preExposure));
-    for (size_t i = 0; i < settings.size(); ++i)
-      convertMs[i].push_back(measureSetting(f, colors[configOf[i]], colors[0], settings[i], sums[i], eyes, scratch));
+    std::vector<std::unique_ptr<SweepFrame>> perTruth(configs.size());
+    for (size_t i = 0; i < settings.size(); ++i) {
+      const size_t tc = truthOf[i];
+      if (!perTruth[tc]) {
+        const RenderedFrame& tr = configs[tc]->rendered;
+        auto f = std::make_unique<SweepFrame>();
+        f->frame = frame;
+        f->depth = ref.center.gbuffer.depth;
+        f->rig = stereoRigOf(ref.pose.camera, scene.stereo);
+        f->outWidth = ref.pose.camera.width;
+        f->exposure = ref.exposure.exposure;
+        f->truth = {displayScale(sceneRadianceRgba(*tr.left, tr.exposure.preExposure), f->exposure, frame),
+                    displayScale(sceneRadianceRgba(*tr.right, tr.exposure.preExposure), f->exposure, frame)};
+        perTruth[tc] = std::move(f);
+      }
+      convertMs[i].push_back(
+          measureSetting(*perTruth[tc], colors[configOf[i]], colors[tc], settings[i], sums[i], eyes, scratch));
+    }
     if (progress) progress(++done, int(frames.size()));
   }
 
@@ -217,7 +237,8 @@ std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& m
     // their store step only (and not by the noise of two measurements of the same work).
     size_t shared = configOf[i];
     for (size_t c = 0; c < configs.size(); ++c)
-      if (configs[c]->setting.format == SweepSetting{}.format && configs[c]->setting.threads == settings[i].threads)
+      if (configs[c]->setting.format == SweepSetting{}.format && configs[c]->setting.threads == settings[i].threads &&
+          sameLighting(configs[c]->setting, settings[i]))
         shared = c;
     out[i].renderMs = median(configs[shared]->rasterShadeMs) + median(configs[configOf[i]]->storeMs);
     out[i].convertMs = median(convertMs[i]);
@@ -262,7 +283,7 @@ std::vector<SettingResult> measureSweepOnFiles(const std::string& dir, const std
                                                const std::vector<SweepSetting>& settings,
                                                const std::function<void(int, int)>& progress) {
   for (const SweepSetting& s : settings)
-    if (s.format != settings.front().format)
+    if (s.format != settings.front().format || !sameLighting(s, settings.front()))
       throw OptionError("setting " + settingLabel(s) + " changes the render: it needs a clip, not the frames in " + dir);
   std::vector<std::vector<double>> convertMs(settings.size());
   std::vector<std::array<ErrorSums, kErrorClassCount>> sums(settings.size());

@@ -28,15 +28,17 @@ struct SettingResult {
   bool onFront = false;  // set by the caller
 };
 
-// Renders each frame of `frames` (in order, each render configuration with its own exposure
-// history) and measures every setting on it. The reference, the truth the eyes are measured
-// against, is the default setting's render: its true eyes, half-quantized as the EXR files
-// hold them, and its exposure; the pixel classes come from a stretch-filled conversion of
-// the same rig. `progress(done, total)` is called after each frame. Renders run as the
+// Renders each frame of `frames` with `base` and `lighting` (prepareRender; in order, each
+// render configuration with its own exposure history) and measures every setting on it. The
+// truth a setting's eyes are measured against is the two-eye render with the setting's
+// lighting (probe lookup, shadow mask) at the default format, half-quantized as the EXR files
+// hold them; the display exposure, rig and depth are the default setting's; the pixel classes
+// come from a stretch-filled conversion of that lighting's center view. `progress(done, total)` is called after each frame. Renders run as the
 // setting's threads say; the conversions' times are wall times of reproject() (plus
 // inpainting), without diagnostics.
 std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& meshes, const std::vector<int>& frames,
-                                        const FrameSettings& base, const std::vector<SweepSetting>& settings,
+                                        const FrameSettings& base, const SceneLighting* lighting,
+                                        const std::vector<SweepSetting>& settings,
                                         const std::function<void(int, int)>& progress = {});
 
 // The same over frames that `s3d render --truth` wrote to `dir`: center.####.exr (color, Z,

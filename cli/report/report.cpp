@@ -17,10 +17,12 @@
 #include "cli/report/pareto.h"
 #include "cli/report/plot.h"
 #include "cli/report/table.h"
+#include "cli/render_setup.h"
 #include "cli/stereo_options.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "io/sequence.h"
+#include "render/probe/probe_cache.h"
 #include "render/scene/clip_parser.h"
 
 namespace s3d::cli {
@@ -57,7 +59,8 @@ int runReport(const ReportOptions& o) {
   const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
   const bool folder = std::filesystem::is_directory(o.clip);
   std::vector<std::string> axes = o.axes;
-  if (folder && !o.axesGiven) std::erase(axes, "hdr_format");  // the frames are stored already
+  if (folder && !o.axesGiven)  // the frames are stored already: no render axes
+    for (const char* a : {"hdr_format", "probe_lookup", "shadow_mask"}) std::erase(axes, a);
   const std::vector<SweepSetting> settings = sweepSettings(axes, cores);
   std::vector<int> frames;
   std::vector<SettingResult> results;
@@ -74,8 +77,24 @@ int runReport(const ReportOptions& o) {
     const Scene scene = loadClip(o.clip);
     frames = clipFrames(o.framesText, scene, o.clip);
     const SceneMeshes meshes = buildMeshes(scene);
-    if (!o.quiet) std::printf("report: %zu settings over %zu frames of %s\n", settings.size(), frames.size(), o.clip.c_str());
-    results = measureSweep(scene, meshes, frames, o.frame, settings, progress);
+    // What the scene does not have is not swept.
+    const bool dynamic = std::any_of(scene.instances.begin(), scene.instances.end(),
+                                     [](const SceneInstance& i) { return i.dynamic; });
+    std::vector<SweepSetting> used;
+    for (const SweepSetting& s : settings) {
+      if (s.axis == "probe_lookup" && !scene.probes.enabled) continue;
+      if (s.axis == "shadow_mask" && !dynamic) continue;
+      used.push_back(s);
+    }
+    // The frames as s3d render makes them: shadows on, the probes and the lightmap from their caches.
+    FrameSettings base = o.frame;
+    base.shadows = base.staticShadows = base.lightmaps = true;
+    RenderSetupOptions setupOptions;
+    setupOptions.probeCache = defaultProbeCacheDir().string();
+    setupOptions.quiet = o.quiet;
+    const std::unique_ptr<RenderSetup> setup = prepareRender(scene, meshes, base, setupOptions);
+    if (!o.quiet) std::printf("report: %zu settings over %zu frames of %s\n", used.size(), frames.size(), o.clip.c_str());
+    results = measureSweep(scene, meshes, frames, setup->settings, &setup->lighting, used, progress);
   }
   if (!o.quiet) std::printf("\n");
 

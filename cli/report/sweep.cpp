@@ -7,7 +7,8 @@
 namespace s3d::cli {
 
 const std::vector<std::string>& sweepAxes() {
-  static const std::vector<std::string> axes = {"filter", "fill", "clamps", "hdr_format", "threads"};
+  static const std::vector<std::string> axes = {"filter", "fill", "clamps", "hdr_format", "threads", "probe_lookup",
+                                                  "shadow_mask"};
   return axes;
 }
 
@@ -48,6 +49,11 @@ std::vector<SweepSetting> sweepSettings(const std::vector<std::string>& axes, in
           add(axis, std::string(hdrFormatName(f)), [f](SweepSetting& s) { s.format = f; });
     } else if (axis == "threads") {
       for (int t = 1; t < cores; ++t) add(axis, std::to_string(t), [t](SweepSetting& s) { s.threads = t; });
+    } else if (axis == "probe_lookup") {
+      add(axis, "vertex", [](SweepSetting& s) { s.probeLookup = ProbeLookup::Vertex; });
+      add(axis, "pixel", [](SweepSetting& s) { s.probeLookup = ProbeLookup::Pixel; });
+    } else if (axis == "shadow_mask") {
+      add(axis, "full", [](SweepSetting& s) { s.fullResolutionMask = true; });
     }
   }
   return out;
@@ -59,8 +65,12 @@ std::string settingLabel(const SweepSetting& s) {
   return label.append("=").append(s.value);
 }
 
+bool sameLighting(const SweepSetting& a, const SweepSetting& b) {
+  return a.probeLookup == b.probeLookup && a.fullResolutionMask == b.fullResolutionMask;
+}
+
 bool sameRender(const SweepSetting& a, const SweepSetting& b) {
-  return a.format == b.format && a.threads == b.threads;
+  return a.format == b.format && a.threads == b.threads && sameLighting(a, b);
 }
 
 }  // namespace s3d::cli

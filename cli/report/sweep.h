@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "render/hdr/hdr_format.h"
+#include "render/probe/probe_lighting.h"
 #include "stereo/reproject.h"
 
 namespace s3d::cli {
@@ -18,6 +19,8 @@ struct SweepSetting {
   bool clamps = true;           // the clip's min-Z and separation clamps
   HdrFormat format = HdrFormat::Half16;  // the center view's render target
   int threads = 0;              // worker threads; 0 = all cores
+  ProbeLookup probeLookup = ProbeLookup::Object;  // clips with probes
+  bool fullResolutionMask = false;                // clips with dynamic shadow casters
 };
 
 // The axes in sweep order and, per axis, the values swept besides the default:
@@ -26,6 +29,8 @@ struct SweepSetting {
 //   clamps      off                                  (default on: the clip's clamps)
 //   hdr_format  float, srgb8, 7e3, r11g11b10, rgbm, logluv, ps3luv   (default 16f)
 //   threads     1 .. cores-1                         (default all cores)
+//   probe_lookup  vertex, pixel                      (default object; clips with probes)
+//   shadow_mask   full                               (default 1/16 with edges per pixel)
 const std::vector<std::string>& sweepAxes();
 
 // The default setting, then each axis of `axes` (names of sweepAxes(), in that order) value by
@@ -35,7 +40,11 @@ std::vector<SweepSetting> sweepSettings(const std::vector<std::string>& axes, in
 // "default", or "axis=value".
 std::string settingLabel(const SweepSetting& s);
 
-// The settings that share one center-view render: same format and threads.
+// The settings that share one center-view render: same format, threads, probe lookup and mask.
 bool sameRender(const SweepSetting& a, const SweepSetting& b);
+
+// The settings whose eyes are measured against the same true eyes: same probe lookup and
+// mask (the truth is the two-eye render with the setting's lighting, stored as 16f).
+bool sameLighting(const SweepSetting& a, const SweepSetting& b);
 
 }  // namespace s3d::cli

@@ -23,10 +23,20 @@ void renderView(RenderedView& out, const Scene& scene, std::span<const DrawItem>
   auto t = Clock::now();
   rasterize(out.gbuffer, out.scratch, cam, items, settings.raster);
   out.times.rasterMs = msSince(t);
+  ShadeLighting lighting;
+  out.times.shadowMs = 0;
+  if (settings.shadowing) {
+    t = Clock::now();
+    shadowView(out.shadowing, out.gbuffer, *settings.shadowing);
+    out.times.shadowMs = msSince(t);
+    if (!out.shadowing.sunVisibility.empty()) lighting.sunVisibility = &out.shadowing.sunVisibility;
+    if (!out.shadowing.bounce.empty()) lighting.irradiance = &out.shadowing.bounce;
+  }
   t = Clock::now();
   if (settings.probes) computeProbeLighting(out.probeLighting, out.gbuffer, cam, scene, *settings.probes, *settings.probeFrame);
   out.times.probeMs = msSince(t);
-  shadeFrame(out.buffer, out.gbuffer, cam, scene, settings.probes ? &out.probeLighting : nullptr);
+  if (settings.probes) lighting.probes = &out.probeLighting;
+  shadeFrame(out.buffer, out.gbuffer, cam, scene, lighting);
   out.times.shadeMs = msSince(t);
   t = Clock::now();
   if (settings.preExposure != 1) out.buffer *= settings.preExposure;

@@ -13,6 +13,7 @@
 #include "render/raster/rasterize.h"
 #include "render/scene/mesh.h"
 #include "render/scene/scene.h"
+#include "render/shadow/view_shadowing.h"
 
 namespace s3d {
 
@@ -22,11 +23,13 @@ struct ViewSettings {
   RasterSettings raster;
   const ProbeField* probes = nullptr;      // light the view with these probes (null: the sky model)
   const ProbeFrame* probeFrame = nullptr;  // this frame's lookup data; required with probes
+  const FrameShadowing* shadowing = nullptr;  // the frame's shadow inputs; null = an unshadowed sun
 };
 
 struct ViewTimes {
   double rasterMs = 0, shadeMs = 0, storeMs = 0;
   double probeMs = 0;  // probe lookup (within shadeMs)
+  double shadowMs = 0;  // the shadow mask and the static shadows (view_shadowing.h)
 };
 
 struct RenderedView {
@@ -35,6 +38,7 @@ struct RenderedView {
   ViewTimes times;
   RasterScratch scratch;  // the rasterizer's working memory, kept from frame to frame
   ProbeLighting probeLighting;  // with probes: the planes the shading read
+  ViewShadowing shadowing;  // with settings.shadowing: the mask and the sun visibility shaded with
 };
 
 // Renders `items` as seen by `cam` into `out`, reusing out's planes when their size is

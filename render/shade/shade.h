@@ -19,16 +19,25 @@ namespace s3d {
 
 struct ProbeLighting;  // render/probe/probe_lighting.h
 
+// What the probe and shadow passes hand the shading (render/probe/probe_lighting.h,
+// render/shadow/view_shadowing.h): planes of the G-buffer's size, each may be absent.
+struct ShadeLighting {
+  const cv::Mat* sunVisibility = nullptr;  // CV_32F in [0, 1]: scales the sun's diffuse and highlight; null = 1
+  const cv::Mat* irradiance = nullptr;     // CV_32FC3: added to the diffuse irradiance (baked bounce); null = 0
+  const ProbeLighting* probes = nullptr;   // the probes' lighting of the view; null = the sky model
+};
+
 // Radiance of every pixel of g as seen by cam (the camera g was rasterized with), written
 // to `radiance` (CV_32FC3, (re)allocated to g's size; RGB linear, scene units of the sun and
 // sky). Tiles in parallel; each pixel depends only on its own G-buffer values, so the result
 // is bit-identical for any thread count. Materials are indexed by the G-buffer's materialId
 // (an id past the scene's materials is a broken contract: assert).
-// With `probes` (planes of g's size), the probes' irradiance replaces the sky's, the sun's direct
-// light is scaled by probes->sunWeight (0 where the probes carry it) and mirror reflections
-// show probes->reflection (the environment map of the volume the pixel is in).
+// With lighting.probes, the probes' irradiance replaces the sky's (and the baked bounce), the
+// sun's direct light is scaled by probes->sunWeight (0 where the probes carry it) and by the
+// sun visibility, and mirror reflections show probes->reflection (the environment map of the
+// volume the pixel is in). Without, the sky model lights the pixel, plus lighting.irradiance.
 void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Scene& scene,
-                const ProbeLighting* probes = nullptr);
+                const ShadeLighting& lighting = {});
 
 // The world direction of the ray through pixel center (px + 0.5, py + 0.5) of cam (unit).
 cv::Vec3f pixelRayDirection(const Camera& cam, int px, int py);

@@ -134,7 +134,7 @@ class MeasureSweep : public ::testing::Test {
     f.width = 160;
     f.height = 90;
     f.overscanPx = 4;
-    return cli::measureSweep(scene, buildMeshes(scene), {0}, f, cli::sweepSettings(axes, cores));
+    return cli::measureSweep(scene, buildMeshes(scene), {0}, f, nullptr, cli::sweepSettings(axes, cores));
   }
 };
 

@@ -1,0 +1,79 @@
+#include "render/post/post_chain.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "render/hdr/srgb8.h"
+
+namespace s3d {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// srgbFromLinear on [0, 1] by a 4096-interval table, linearly interpolated (error < 1e-4 above
+// the linear toe, far below the 8-bit step): pow per channel would cost more than the chain.
+float srgbEncode(float v) {
+  static const std::vector<float> table = [] {
+    std::vector<float> t(4097);
+    for (int i = 0; i <= 4096; ++i) t[std::size_t(i)] = float(srgbFromLinear(i / 4096.0));
+    return t;
+  }();
+  const float x = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f) * 4096.0f;
+  const int i = std::min(int(x), 4095);
+  const float f = x - float(i);
+  return table[std::size_t(i)] + f * (table[std::size_t(i) + 1] - table[std::size_t(i)]);
+}
+
+}  // namespace
+
+void runPostChain(PostResult& out, PostScratch& m, const cv::Mat& buffer, double bufferExposure,
+                  const cv::Mat* velocity, const PostSettings& s) {
+  cv::Mat display = std::move(out.display);  // keeps its pages
+  out = PostResult{};
+  auto t = Clock::now();
+  const cv::Mat* hdr = &buffer;
+  if (s.motionBlur && velocity) {
+    motionBlur(m.blurred, buffer, *velocity, s.motion);
+    hdr = &m.blurred;
+    out.motionBlurMs = msSince(t);
+  }
+  t = Clock::now();
+  hdr->convertTo(m.exposed, CV_32F, bufferExposure);
+  if (s.bloom) {
+    out.bloomHadSource = addBloom(m.exposed, m.bloom, s.bloomSettings);
+    out.bloomMs = msSince(t);
+  }
+  t = Clock::now();
+  cv::Mat& img = m.exposed;  // tone mapped and sRGB-encoded in place
+  tbb::parallel_for(0, img.rows, [&](int y) {
+    float* p = img.ptr<float>(y);
+    for (int x = 0; x < img.cols * 3; ++x) {
+      const float v = p[x];
+      const float mapped = s.curve == ToneCurve::Reinhard ? (v > 0 ? (std::isinf(v) ? 1.0f : v / (1.0f + v)) : 0.0f)
+                                                          : float(toneMap(v, s.curve));
+      p[x] = srgbEncode(mapped);  // NaN -> 0
+    }
+  });
+  out.toneMapMs = msSince(t);
+  if (s.grade) {
+    t = Clock::now();
+    applyLut(img, s.lut);
+    out.gradeMs = msSince(t);
+  }
+  const cv::Mat* final = &img;
+  if (s.mlaa) {
+    t = Clock::now();
+    out.mlaaPixels = mlaa(m.antialiased, img, m.mlaa, s.mlaaSettings);
+    final = &m.antialiased;
+    out.mlaaMs = msSince(t);
+  }
+  final->convertTo(display, CV_8UC3, 255.0);  // rounds to nearest, saturates
+  out.display = std::move(display);
+}
+
+}  // namespace s3d
