@@ -1,5 +1,5 @@
 // The frame's pass list: a scene pays only for what it has. An empty sky scene runs no shadow
-// pass; a static scene no cascades and no mask; dynamic casters bring both; the reasons and
+// or probe pass; a static scene no cascades and no mask; dynamic casters bring both; the reasons and
 // times reach --explain.
 #include "render/frame/passes.h"
 
@@ -19,13 +19,15 @@ const char* kGround = R"({"name": "ground", "primitive": {"type": "plane", "size
 const char* kBox = R"({"name": "box", "primitive": {"type": "box", "size": [2, 2, 3]}, "material": "m", "transform": {"translate": [3, 0, 1.5]}})";
 const char* kCar = R"({"name": "car", "primitive": {"type": "car"}, "material": "m", "animation": {"follow": "loop", "speed": 10}})";
 
-TEST(Passes, AnEmptySkySceneRunsNoShadowPass) {
+TEST(Passes, AnEmptySkySceneRunsNoShadowOrProbePass) {
   Scene sky;  // nothing but sun and sky
   const PassPlan plan = planPasses(sky, everything());
-  for (Pass p : {Pass::LightmapBake, Pass::ProxyShadowMap, Pass::ShadowCascades, Pass::ShadowMask, Pass::MotionBlur})
+  for (Pass p : {Pass::LightmapBake, Pass::ProxyShadowMap, Pass::ShadowCascades, Pass::ShadowMask, Pass::ProbeLookup,
+                 Pass::MotionBlur})
     EXPECT_FALSE(plan.runs(p)) << passName(p) << ": " << plan[p].why;
   EXPECT_EQ(plan[Pass::ShadowCascades].why, "no dynamic casters");
   EXPECT_EQ(plan[Pass::LightmapBake].why, "no static geometry");
+  EXPECT_EQ(plan[Pass::ProbeLookup].why, "the clip has no probes");
 
   // And rendering it does none of that work.
   SceneMeshes meshes = buildMeshes(sky);
@@ -38,6 +40,18 @@ TEST(Passes, AnEmptySkySceneRunsNoShadowPass) {
   EXPECT_TRUE(f.cascades.maps.empty());
   EXPECT_TRUE(f.center.shadowing.sunVisibility.empty());
   EXPECT_EQ(f.center.times.shadowMs, 0.0);
+  EXPECT_FALSE(f.passes.runs(Pass::ProbeLookup));
+}
+
+TEST(Passes, AClipWithProbesLooksThemUpOnceTheyAreBaked) {
+  Scene s;
+  s.probes.enabled = true;
+  FrameSettings f = everything();
+  EXPECT_FALSE(planPasses(s, f).runs(Pass::ProbeLookup));
+  EXPECT_EQ(planPasses(s, f)[Pass::ProbeLookup].why, "no probes baked");
+  const ProbeField field;
+  f.probes = &field;
+  EXPECT_TRUE(planPasses(s, f).runs(Pass::ProbeLookup));
 }
 
 TEST(Passes, AStaticSceneRunsNoCascadesAndNoMaskButBakesItsLightmap) {
