@@ -265,18 +265,6 @@ cv::Mat rgbaOf(const Frame& in, const std::string& file, int frame) {
   return out;
 }
 
-std::optional<double> attributeNumber(const Frame& in, const std::string& name) {
-  for (const auto& [key, value] : in.attributes)
-    if (key == name) {
-      try {
-        return std::stod(value);
-      } catch (const std::exception&) {
-        return std::nullopt;
-      }
-    }
-  return std::nullopt;
-}
-
 }  // namespace
 
 std::vector<SettingResult> measureSweepOnFiles(const std::string& dir, const std::vector<int>& frames,
@@ -314,7 +302,9 @@ std::vector<SettingResult> measureSweepOnFiles(const std::string& dir, const std
                       std::to_string(truth[e].rgb.cols) + "x" + std::to_string(truth[e].rgb.rows) + " but " + center +
                       " makes eyes of " + std::to_string(f.outWidth) + "x" + std::to_string(in.color.rows));
     }
-    f.exposure = attributeNumber(in, "s3d:exposure").value_or(truth[0].exposure.value_or(1.0));
+    // As s3d compare: the truth's s3d:exposure (checked by readComparedFile; s3d render writes
+    // the same one into every view of a frame), else 1.
+    f.exposure = truth[0].exposure.value_or(1.0);
     for (int e = 0; e < 2; ++e)
       f.truth[e] = toCompareScale(truth[e], CompareScale::Display, f.exposure, 1, truthPath[e], frame);
     for (size_t i = 0; i < settings.size(); ++i)

@@ -42,7 +42,7 @@ std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& m
                                         const std::function<void(int, int)>& progress = {});
 
 // The same over frames that `s3d render --truth` wrote to `dir`: center.####.exr (color, Z,
-// the rig in its s3d:* header) against left.####.exr and right.####.exr, at the header's
+// the rig in its s3d:* header) against left.####.exr and right.####.exr, at the true eyes'
 // exposure. Nothing is rendered: renderMs is 0. Throws OptionError for a setting that changes
 // the render (hdr_format), IoError naming the file and frame for a missing or bad file or a
 // true eye of another size than the conversion makes.
