@@ -206,7 +206,7 @@ constexpr int kMinSpan = 8;
 
 void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuffer& it,
                      const float* src, const float* depthSrc, int channels, int srcWidth,
-                     int marginPx, Filter filter, bool diagnostics) {
+                     int marginPx, Filter filter, bool diagnostics, bool streamRows) {
   const int w = it.width;
   // Positions and taps go in whole groups of four (no scalar tails): up to three pixels
   // past a range, into these padded arrays, from the item buffer's padding at the end.
@@ -216,7 +216,7 @@ void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuff
   row.tap1.resize(padded);
   row.weight.resize(padded);
   row.nearest.resize(padded);
-  const bool stream = channels == 4 && reinterpret_cast<uintptr_t>(dst) % 16 == 0;
+  const bool stream = streamRows && channels == 4 && reinterpret_cast<uintptr_t>(dst) % 16 == 0;
   int empties = 0;
   const float* key = it.key.data() + 1;
   auto general = [&](int x0, int x1) {

@@ -44,9 +44,9 @@ void computeTaps(RasterRow& row, int srcWidth, int channels);
 // Samples `channels` interleaved floats per pixel from src (srcWidth pixels) at the taps
 // of `row` into dst (row.srcX.size() pixels, same channel count), and the eye's depth
 // (nearest pixel of depthSrc) into depthDst. Indices clamp at the source edges. Color of
-// Empty pixels is zero.
+// Empty pixels is zero. stream: as for rasterSampleRow.
 void sampleRow(float* dst, float* depthDst, const float* src, const float* depthSrc, int channels,
-               int srcWidth, const RasterRow& row, Filter filter);
+               int srcWidth, const RasterRow& row, Filter filter, bool stream);
 
 // rasterPositions, computeTaps and sampleRow of one moving eye's row in one pass: the
 // same output, except that along chains of consecutive source pixels with one shift
@@ -56,10 +56,11 @@ void sampleRow(float* dst, float* depthDst, const float* src, const float* depth
 // srcWidth pixels, as in sampleRow. `row` is scratch, left as rasterPositions and
 // computeTaps leave it in its first items.width entries (srcX of chain pixels only with
 // diagnostics); its per-pixel arrays hold 3 more (whole groups of four), so its size is
-// not the row's width.
+// not the row's width. stream: write dst with streaming stores where they apply (RGBA, a
+// 16-byte aligned row); the same output.
 void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuffer& items,
                      const float* src, const float* depthSrc, int channels, int srcWidth,
-                     int marginPx, Filter filter, bool diagnostics);
+                     int marginPx, Filter filter, bool diagnostics, bool stream);
 
 // Nearest-pixel lookup of a single plane (the eye's depth): no mixing across depth edges.
 void sampleNearest(float* dst, const float* src, const RasterRow& row);

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include <tbb/blocked_range.h>
 #include <tbb/combinable.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -63,6 +65,20 @@ void validate(const cv::Mat& color, const cv::Mat& depth, std::span<const EyeVie
   if (eyes.empty()) throw std::invalid_argument("reproject: no eye requested");
 }
 
+// OutputStores::Auto (reproject.h): stream when the outputs would not stay in the cache.
+bool streamOutputs(OutputStores stores, size_t outputBytes) {
+  if (stores != OutputStores::Auto) return stores == OutputStores::Streaming;
+  static const long lastLevelCache = [] {
+#if defined(_SC_LEVEL3_CACHE_SIZE) && defined(_SC_LEVEL2_CACHE_SIZE)
+    const long l3 = sysconf(_SC_LEVEL3_CACHE_SIZE);
+    return l3 > 0 ? l3 : sysconf(_SC_LEVEL2_CACHE_SIZE);
+#else
+    return 0L;  // unknown: stream (a frame's outputs are larger than most caches)
+#endif
+  }();
+  return lastLevelCache <= 0 || double(outputBytes) > 0.75 * double(lastLevelCache);
+}
+
 void percentiles(ReprojectStats& st, const cv::Mat& dPlane, const cv::Mat& flagPlane) {
   std::vector<float> d;
   d.reserve(dPlane.total());
@@ -111,6 +127,8 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
       e.flags.release();
     }
   }
+  const bool stream = streamOutputs(settings.stores, nEyes * out[0].color.total() *
+                                                        (out[0].color.elemSize() + sizeof(float)));
   cv::Mat dPlane, flagPlane;  // source parallax and flags, for percentiles
   if (wantStats) {
     dPlane.create(h, srcW, CV_32FC1);
@@ -155,7 +173,7 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
           computeTaps(s.raster, srcW, ch);
           clock.lap(ls, kRaster);
           sampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), color.ptr<float>(y),
-                    depthRow, ch, srcW, s.raster, settings.filter);
+                    depthRow, ch, srcW, s.raster, settings.filter, stream);
         } else {
           sizeItems(s.items, outWidth);  // no clearItems: the scatter writes every bin
           // The other eye of a symmetric pair shares this row's source links.
@@ -168,7 +186,7 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
           // Positions, taps and sampling in one pass: its time counts as "sample".
           rasterSampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), s.raster, s.items,
                           color.ptr<float>(y), depthRow, ch, srcW, margin,
-                          settings.filter, diag || wantStats);
+                          settings.filter, diag || wantStats, stream);
         }
         clock.lap(ls, kSample);
         if (wantStats)

@@ -18,6 +18,12 @@ namespace s3d {
 
 enum class HoleFill { Stretch, Mirror, None };
 enum class Filter { Nearest, Linear, Cubic };
+// How the output rows are stored. Streaming (non-temporal) stores skip reading every output
+// cache line before writing it, but leave nothing in the cache; they pay only when the
+// outputs would not stay in it anyway. Auto streams when a call's output is larger than 3/4
+// of the last-level cache (the rule glibc's memcpy follows). On the 2-core bench VM (which
+// reports a 508 MB L3) cached stores convert the 1920x1080 bench frame 8-12% faster.
+enum class OutputStores { Auto, Cached, Streaming };
 
 // Class of the item that produced an output pixel.
 enum class PixelClass : uint8_t {
@@ -33,6 +39,7 @@ struct ReprojectSettings {
   HoleFill fill = HoleFill::Stretch;
   Filter filter = Filter::Linear;
   int bandRows = 16;          // rows per parallel task; any value gives the same output
+  OutputStores stores = OutputStores::Auto;  // the same output either way
   bool diagnostics = false;   // fill EyeResult's diagnostic planes
   bool stats = false;         // fill ReprojectStats (counts, percentiles, time per stage)
 };

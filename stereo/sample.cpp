@@ -203,7 +203,7 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
     // Aligned source pixels (cv::Mat rows of 16-byte pixels are): loads fold into the
     // arithmetic, three instructions and a store per pixel. GCC keeps the twice-read pixel
     // in a register instead (a copy more per pixel): the asm statements fold both reads.
-    if (stream && reinterpret_cast<uintptr_t>(a) % 16 == 0) {
+    auto folded = [&](auto store) {
       const __m128 tv = _mm_set1_ps(t);
       auto pixel = [&](size_t q) {  // (a1 - a0) * t + a0, the operand order of the loop below
         __m128 v = _mm_load_ps(a + 4 * q + 4);
@@ -215,7 +215,7 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
 #else
         v = _mm_add_ps(_mm_mul_ps(_mm_sub_ps(v, a0), tv), a0);
 #endif
-        _mm_stream_ps(d + 4 * q, v);
+        store(d + 4 * q, v);
       };
       size_t q = 0;
       for (; q + 8 <= n; q += 8) {
@@ -224,6 +224,12 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
       }
       for (; q < n; ++q) pixel(q);
       std::memcpy(depthDst + x0, depthSrc + x0 + nearestBase, n * sizeof(float));
+    };
+    if (reinterpret_cast<uintptr_t>(a) % 16 == 0 && reinterpret_cast<uintptr_t>(d) % 16 == 0) {
+      if (stream)
+        folded([](float* p, __m128 v) { _mm_stream_ps(p, v); });
+      else
+        folded([](float* p, __m128 v) { _mm_store_ps(p, v); });
       return;
     }
 #endif
@@ -271,8 +277,8 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
 }
 
 void sampleRow(float* dst, float* depthDst, const float* src, const float* depthSrc, int channels,
-               int srcWidth, const RasterRow& row, Filter filter) {
-  const bool stream = channels == 4 && reinterpret_cast<uintptr_t>(dst) % 16 == 0;
+               int srcWidth, const RasterRow& row, Filter filter, bool streamRows) {
+  const bool stream = streamRows && channels == 4 && reinterpret_cast<uintptr_t>(dst) % 16 == 0;
   sampleRange(dst, depthDst, src, depthSrc, channels, srcWidth, row, filter, 0, row.srcX.size(), stream);
   if (stream) endStreaming();
   zeroEmpty(dst, channels, row);

@@ -5,6 +5,7 @@
 // contender allocates its outputs once, runs one untimed pass of exactly what it times (the
 // first touch of the pages: page faults are expensive on this VM, and warm caches and TLBs
 // for all alike), then times passes into the same buffers, as a sequence conversion does.
+// Also the two ways of storing output rows (OutputStores) side by side.
 // Run: build/tests/s3d_bench   (prints ratios after the table)
 #include <benchmark/benchmark.h>
 
@@ -84,17 +85,32 @@ s3d::StereoRig rig() {
   return r;
 }
 
-void BM_StereoBothEyes(benchmark::State& state) {
+void bothEyes(benchmark::State& state, const s3d::ReprojectSettings& settings) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
   const auto& f = frame();
   const s3d::EyeView eyes[2] = {{"left", -0.5}, {"right", 0.5}};
   const s3d::StereoRig r = rig();
   std::vector<s3d::EyeResult> out;  // reused: steady state of a sequence, as for the baselines
-  s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, {});  // first touch of the pages
+  s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, settings);  // first touch of the pages
   for (auto _ : state) {
-    s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, {});
+    s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, settings);
     benchmark::DoNotOptimize(out[0].color.data);
   }
+}
+
+// The contender: default settings (output stores chosen by OutputStores::Auto).
+void BM_StereoBothEyes(benchmark::State& state) { bothEyes(state, {}); }
+
+// Finer: the two ways of storing the output rows, whichever Auto picks on this machine.
+void BM_StereoBothEyesCached(benchmark::State& state) {
+  s3d::ReprojectSettings s;
+  s.stores = s3d::OutputStores::Cached;
+  bothEyes(state, s);
+}
+void BM_StereoBothEyesStreaming(benchmark::State& state) {
+  s3d::ReprojectSettings s;
+  s.stores = s3d::OutputStores::Streaming;
+  bothEyes(state, s);
 }
 
 // Finer: the general path alone (no chains of one shift), to see what content that is not
@@ -163,6 +179,8 @@ void BM_MemcpySameBytes(benchmark::State& state) {
 double fastest(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
 
 BENCHMARK(BM_StereoBothEyes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_StereoBothEyesCached)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_StereoBothEyesStreaming)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_StereoBothEyesSlanted)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_TwoRemaps)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_MemcpySameBytes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
@@ -215,6 +233,13 @@ int main(int argc, char** argv) {
                     t, fastestRuns ? " (fastest repetitions)" : "", stereo, stereo / remap, remap,
                     stereo / copy, copy);
     }
+  }
+  for (int t : {1, 2}) {
+    const std::string s = "/" + std::to_string(t) + "/real_time";
+    const double cached = get("BM_StereoBothEyesCached" + s), streaming = get("BM_StereoBothEyesStreaming" + s);
+    if (cached > 0 && streaming > 0)
+      std::printf("threads %d: cached stores %.2f ms, streaming stores %.2f ms (%.2fx)\n", t, cached,
+                  streaming, streaming / cached);
   }
   const double s1 = get("BM_StereoBothEyes/1/"), s2 = get("BM_StereoBothEyes/2/");
   if (s1 > 0 && s2 > 0) std::printf("stereo scaling 1 -> 2 threads: %.2fx\n", s1 / s2);

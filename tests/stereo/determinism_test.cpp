@@ -1,4 +1,4 @@
-// The output is bit-identical for any thread count and band size.
+// The output is bit-identical for any thread count, band size and way of storing rows.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -49,6 +49,39 @@ TEST(Determinism, IdenticalForAnyThreadCountAndBandSize) {
         EXPECT_TRUE(identical(r[e].depth, base[e].depth));
         EXPECT_TRUE(identical(r[e].pixelClass, base[e].pixelClass));
         EXPECT_TRUE(identical(r[e].parallaxPx, base[e].parallaxPx));
+      }
+    }
+  }
+}
+
+// Streaming stores change how the rows reach memory, never what they hold: every filter, the
+// source's own view (k = 0) and moving eyes, chains (constant-depth blocks) and general
+// pixels (noisy depth), RGBA and three channels.
+TEST(Determinism, IdenticalWithCachedAndStreamingStores) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  const int w = 256, h = 24;
+  StereoRig rig;
+  rig.focalPx = 300;
+  rig.convergence = 5;
+  const EyeView eyes[3] = {{"left", -0.5}, {"center", 0.0}, {"right", 0.5}};
+  for (int ch : {4, 3}) {
+    cv::Mat color(h, w, CV_32FC(ch)), depth(h, w, CV_32FC1);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        for (int c = 0; c < ch; ++c) color.ptr<float>(y)[x * ch + c] = u(rng);
+        depth.at<float>(y, x) = (x / 40) % 2 ? 2.f + float(x / 80) : 6.f + 4.f * u(rng);
+      }
+    for (Filter f : {Filter::Nearest, Filter::Linear, Filter::Cubic}) {
+      ReprojectSettings cached, streaming;
+      cached.filter = streaming.filter = f;
+      cached.stores = OutputStores::Cached;
+      streaming.stores = OutputStores::Streaming;
+      const auto a = reproject(color, depth, {}, rig, eyes, w - 16, cached);
+      const auto b = reproject(color, depth, {}, rig, eyes, w - 16, streaming);
+      for (size_t e = 0; e < 3; ++e) {
+        EXPECT_TRUE(identical(a[e].color, b[e].color)) << ch << " channels, filter " << int(f) << ", eye " << e;
+        EXPECT_TRUE(identical(a[e].depth, b[e].depth)) << ch << " channels, filter " << int(f) << ", eye " << e;
       }
     }
   }
