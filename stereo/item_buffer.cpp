@@ -21,6 +21,7 @@
 #endif
 
 #include "stereo/hole_fill.h"
+#include "stereo/simd.h"
 
 namespace s3d {
 namespace {
@@ -94,6 +95,63 @@ inline void landPixel(ItemBuffer& it, const float* dPx, const float* key, int i,
   }
 }
 
+#if S3D_HAVE_AVX2_PATHS
+// Pass 1's vector loop eight pixels at a time (simd.h), from pixel i (> 0, a multiple of 4,
+// the previous pixel's bin stored) on; returns where it stopped. The SSE2 loop below, lane
+// for lane: the previous pixel's bin comes from a lane rotation, and the eight continuation
+// bits fill two bytes of runStart.
+template <bool Links, bool AllScattered>
+S3D_TARGET_AVX2 int landRowAvx2(ItemBuffer& items, const float* dPx, const float* key, int i,
+                                int srcWidth, float k, float origin, float hi) {
+  const __m256 kv = _mm256_set1_ps(k), eight = _mm256_set1_ps(8.f);
+  const __m256 loV = _mm256_set1_ps(-2.f), hiV = _mm256_set1_ps(hi);
+  const __m256 inf = _mm256_set1_ps(std::numeric_limits<float>::infinity()), one = _mm256_set1_ps(1.f);
+  const __m256 continuous = _mm256_set1_ps(kContinuousShiftPx);
+  const __m256 absMask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const __m256i oneI = _mm256_set1_epi32(1), nowhere = _mm256_set1_epi32(kNowhere);
+  const __m256i rotate = _mm256_setr_epi32(7, 0, 1, 2, 3, 4, 5, 6);
+  __m256 base = _mm256_add_ps(_mm256_setr_ps(0.f, 1.f, 2.f, 3.f, 4.f, 5.f, 6.f, 7.f),
+                              _mm256_set1_ps(float(i) + origin));
+  __m256i prevBin = _mm256_set1_epi32(items.srcBin[size_t(i) - 1]);  // lane 7: pixel i - 1
+  float* srcNewX = items.srcNewX.data();
+  float* srcShift = items.srcShift.data();
+  int32_t* srcBin = items.srcBin.data();
+  float* srcLink = items.srcLink.data();
+  float* srcSame = items.srcSame.data();
+  uint8_t* continues = items.runStart.data();
+  for (; i + 8 <= srcWidth; i += 8) {
+    const __m256 s = _mm256_mul_ps(kv, _mm256_loadu_ps(dPx + i));
+    const __m256 x = _mm256_add_ps(base, s);
+    const __m256 xc = _mm256_min_ps(_mm256_max_ps(x, loV), hiV);
+    const __m256i tr = _mm256_cvttps_epi32(xc);
+    const __m256i up = _mm256_castps_si256(_mm256_cmp_ps(_mm256_cvtepi32_ps(tr), xc, _CMP_GT_OS));
+    __m256i bin = _mm256_add_epi32(_mm256_add_epi32(tr, oneI), up);
+    if constexpr (!AllScattered) {
+      const __m256i never = _mm256_castps_si256(_mm256_cmp_ps(_mm256_loadu_ps(key + i), inf, _CMP_NLT_US));
+      bin = _mm256_add_epi32(bin, _mm256_and_si256(never, nowhere));
+    }
+    _mm256_storeu_ps(srcNewX + i, x);
+    _mm256_storeu_ps(srcShift + i, s);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(srcBin + i), bin);
+    const __m256i binBefore = _mm256_blend_epi32(_mm256_permutevar8x32_epi32(bin, rotate),
+                                                 _mm256_permutevar8x32_epi32(prevBin, rotate), 0x01);
+    const unsigned m = unsigned(_mm256_movemask_ps(
+        _mm256_castsi256_ps(_mm256_cmpeq_epi32(bin, _mm256_add_epi32(binBefore, oneI)))));
+    continues[size_t(i) / 4] = uint8_t(m & 0xfu);
+    continues[size_t(i) / 4 + 1] = uint8_t(m >> 4);
+    if constexpr (Links) {
+      const __m256 sBefore = _mm256_mul_ps(kv, _mm256_loadu_ps(dPx + i - 1));
+      const __m256 dS = _mm256_sub_ps(s, sBefore);
+      _mm256_storeu_ps(srcLink + i, _mm256_and_ps(_mm256_cmp_ps(_mm256_and_ps(dS, absMask), continuous, _CMP_LT_OS), one));
+      _mm256_storeu_ps(srcSame + i, _mm256_and_ps(_mm256_cmp_ps(dS, _mm256_setzero_ps(), _CMP_EQ_OQ), one));
+    }
+    prevBin = bin;
+    base = _mm256_add_ps(base, eight);
+  }
+  return i;
+}
+#endif
+
 // Pass 1 of the scatter: every pixel's landing (vectorized). AllScattered: no key is +inf,
 // the never-scattered test is left out.
 template <bool Links, bool AllScattered>
@@ -101,6 +159,9 @@ void landRow(ItemBuffer& items, const float* dPx, const float* key, int srcWidth
              float origin, float hi) {
   int i = 0;
   for (; i < std::min(srcWidth, 4); ++i) landPixel<Links, AllScattered>(items, dPx, key, i, k, origin, hi);
+#if S3D_HAVE_AVX2_PATHS
+  if (i == 4 && wideVectors()) i = landRowAvx2<Links, AllScattered>(items, dPx, key, i, srcWidth, k, origin, hi);
+#endif
 #if defined(__SSE2__)
   if (i == 4) {  // the first group in scalar: it has no previous pixel
     const __m128 kv = _mm_set1_ps(k), four = _mm_set1_ps(4.f);

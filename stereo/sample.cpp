@@ -12,6 +12,8 @@
 #include <immintrin.h>
 #endif
 
+#include "stereo/simd.h"
+
 namespace s3d {
 
 void tapsRange(RasterRow& row, int srcWidth, int channels, size_t x0, size_t x1) {
@@ -189,6 +191,25 @@ void zeroEmpty(float* dst, int channels, const RasterRow& row) {
       std::fill_n(dst + x * size_t(channels), channels, 0.f);
 }
 
+namespace {
+#if S3D_HAVE_AVX2_PATHS
+// The RGBA chain span two pixels per operation (simd.h): the SSE2 loop's operations per lane.
+S3D_TARGET_AVX2 void spanLinear4Avx2(float* d, const float* a, size_t n, float t) {
+  const __m256 tv = _mm256_set1_ps(t);
+  size_t q = 0;
+  for (; q + 2 <= n; q += 2) {
+    const __m256 a0 = _mm256_loadu_ps(a + 4 * q);
+    const __m256 a1 = _mm256_loadu_ps(a + 4 * q + 4);
+    _mm256_storeu_ps(d + 4 * q, _mm256_add_ps(_mm256_mul_ps(_mm256_sub_ps(a1, a0), tv), a0));
+  }
+  if (q < n) {
+    const __m128 a0 = _mm_loadu_ps(a + 4 * q), a1 = _mm_loadu_ps(a + 4 * q + 4);
+    _mm_storeu_ps(d + 4 * q, _mm_add_ps(_mm_mul_ps(_mm_sub_ps(a1, a0), _mm_set1_ps(t)), a0));
+  }
+}
+#endif
+}  // namespace
+
 // Chain spans (sample.h). Linear taps x + base and the next pixel; nearest is the pixel the
 // position falls in; cubic x + base - 1 .. x + base + 2.
 void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* __restrict src,
@@ -199,6 +220,13 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
   if (filter == Filter::Linear && ch == 4) {
     const float* a = src + 4 * ptrdiff_t(x0 + base);
     float* d = dst + 4 * ptrdiff_t(x0);
+#if S3D_HAVE_AVX2_PATHS
+    if (!stream && wideVectors()) {  // streaming keeps to SSE2 (its 256-bit form wants 32-byte rows)
+      spanLinear4Avx2(d, a, n, t);
+      std::memcpy(depthDst + x0, depthSrc + x0 + nearestBase, n * sizeof(float));
+      return;
+    }
+#endif
 #if defined(__SSE2__)
     // Aligned source pixels (cv::Mat rows of 16-byte pixels are): loads fold into the
     // arithmetic, three instructions and a store per pixel. GCC keeps the twice-read pixel

@@ -5,7 +5,7 @@
 // contender allocates its outputs once, runs one untimed pass of exactly what it times (the
 // first touch of the pages: page faults are expensive on this VM, and warm caches and TLBs
 // for all alike), then times passes into the same buffers, as a sequence conversion does.
-// Also the two ways of storing output rows (OutputStores) side by side.
+// Also the two ways of storing output rows (OutputStores) and the SSE2-only loops side by side.
 // Run: build/tests/s3d_bench   (prints ratios after the table)
 #include <benchmark/benchmark.h>
 
@@ -21,6 +21,7 @@
 #include <tbb/parallel_for.h>
 
 #include "stereo/reproject.h"
+#include "stereo/simd.h"
 
 namespace {
 
@@ -113,6 +114,14 @@ void BM_StereoBothEyesStreaming(benchmark::State& state) {
   bothEyes(state, s);
 }
 
+// Finer: SSE2 loops only (what a CPU without AVX2 runs; simd.h).
+void BM_StereoBothEyesSse2(benchmark::State& state) {
+  const bool was = s3d::wideVectors();
+  s3d::useWideVectors(false);
+  bothEyes(state, {});
+  s3d::useWideVectors(was);
+}
+
 // Finer: the general path alone (no chains of one shift), to see what content that is not
 // made of fronto-parallel surfaces costs. Not one of the three contenders.
 void BM_StereoBothEyesSlanted(benchmark::State& state) {
@@ -181,6 +190,7 @@ double fastest(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::mi
 BENCHMARK(BM_StereoBothEyes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_StereoBothEyesCached)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_StereoBothEyesStreaming)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_StereoBothEyesSse2)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_StereoBothEyesSlanted)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_TwoRemaps)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_MemcpySameBytes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
@@ -240,6 +250,10 @@ int main(int argc, char** argv) {
     if (cached > 0 && streaming > 0)
       std::printf("threads %d: cached stores %.2f ms, streaming stores %.2f ms (%.2fx)\n", t, cached,
                   streaming, streaming / cached);
+    const double wide = get("BM_StereoBothEyes" + s), sse2 = get("BM_StereoBothEyesSse2" + s);
+    if (wide > 0 && sse2 > 0)
+      std::printf("threads %d: SSE2 loops only %.2f ms = %.2fx the default (%s)\n", t, sse2,
+                  sse2 / wide, s3d::wideVectors() ? "AVX2 loops" : "no AVX2 on this CPU");
   }
   const double s1 = get("BM_StereoBothEyes/1/"), s2 = get("BM_StereoBothEyes/2/");
   if (s1 > 0 && s2 > 0) std::printf("stereo scaling 1 -> 2 threads: %.2fx\n", s1 / s2);

@@ -1,0 +1,101 @@
+// The AVX2 loops (simd.h) give the bits of the SSE2 ones: every depth kind, invalid, infinite
+// and NaN depths, chains and noisy rows, rows of every width around the vector sizes,
+// overscan, both eyes and the source's own view, every filter and fill, with and without
+// diagnostics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "stereo/simd.h"
+#include "tests/stereo/test_frames.h"
+
+namespace s3d {
+namespace {
+
+bool identical(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  for (int y = 0; y < a.rows; ++y)
+    if (std::memcmp(a.ptr(y), b.ptr(y), a.cols * a.elemSize()) != 0) return false;
+  return true;
+}
+
+// Restores the process-wide default when a test ends.
+struct WideVectorsDefault {
+  bool was = wideVectors();
+  ~WideVectorsDefault() { useWideVectors(was); }
+};
+
+// Row y mixes constant-depth blocks (chains), noise, slants, and (by y) invalid, zero,
+// negative, NaN and infinite values.
+cv::Mat mixedDepth(int w, int h, std::mt19937& rng) {
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  return test::depthFromFunction(w, h, [&](int x, int y) {
+    const int block = (x + 3 * y) / 11;
+    float z = block % 3 == 0 ? 2.f + float(block % 5) : block % 3 == 1 ? 1.f + 9.f * u(rng) : 3.f + 0.05f * float(x);
+    if (y % 5 == 1 && x % 13 == 0) z = (x / 13) % 4 == 0 ? nan : (x / 13) % 4 == 1 ? inf : (x / 13) % 4 == 2 ? 0.f : -1.f;
+    return z;
+  });
+}
+
+TEST(WideVectors, GiveTheSameBitsAsSse2) {
+  if (!wideVectors()) GTEST_SKIP() << "this CPU has no AVX2: only the SSE2 loops run";
+  WideVectorsDefault restore;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  const EyeView eyes[3] = {{"left", -0.5}, {"right", 0.5}, {"center", 0.0}};
+  int cases = 0;
+  for (int w : {1, 3, 4, 7, 8, 9, 12, 15, 16, 17, 31, 40, 97, 256}) {
+    const int h = 11;
+    cv::Mat color(h, w, CV_32FC4);
+    for (int y = 0; y < h; ++y)
+      for (int q = 0; q < 4 * w; ++q) color.ptr<float>(y)[q] = u(rng);
+    const cv::Mat depth = mixedDepth(w, h, rng);
+    DepthEncoding zKind, distance, disparity = test::disparityEncoding(-0.25);
+    distance.kind = DepthKind::Distance;
+    disparity.invalidValue = 0.0;
+    for (const DepthEncoding& enc : {zKind, distance, disparity}) {
+      for (int margin : {0, 2}) {
+        if (w - 2 * margin < 1) continue;
+        StereoRig rig;
+        rig.focalPx = 200;
+        rig.convergence = 4;
+        rig.zMin = margin ? 1.5 : 0.0;
+        for (Filter f : {Filter::Nearest, Filter::Linear, Filter::Cubic})
+          for (HoleFill fill : {HoleFill::Stretch, HoleFill::Mirror, HoleFill::None})
+            for (bool diag : {false, true}) {
+              ReprojectSettings s;
+              s.filter = f;
+              s.fill = fill;
+              s.diagnostics = diag;
+              useWideVectors(false);
+              const auto narrow = reproject(color, depth, enc, rig, eyes, w - 2 * margin, s);
+              useWideVectors(true);
+              const auto wide = reproject(color, depth, enc, rig, eyes, w - 2 * margin, s);
+              for (size_t e = 0; e < 3; ++e) {
+                ASSERT_TRUE(identical(narrow[e].color, wide[e].color))
+                    << "width " << w << " kind " << int(enc.kind) << " margin " << margin << " eye " << e;
+                ASSERT_TRUE(identical(narrow[e].depth, wide[e].depth)) << "width " << w << " eye " << e;
+                if (diag) {
+                  ASSERT_TRUE(identical(narrow[e].pixelClass, wide[e].pixelClass));
+                }
+              }
+              ++cases;
+            }
+      }
+    }
+  }
+  EXPECT_GT(cases, 1000);
+}
+
+// Off means off (else the comparison above would compare the wide loops with themselves).
+TEST(WideVectors, TurnedOffRunTheSse2Loops) {
+  WideVectorsDefault restore;
+  useWideVectors(false);
+  EXPECT_FALSE(wideVectors());
+}
+
+}  // namespace
+}  // namespace s3d
