@@ -13,6 +13,7 @@
 #endif
 
 #include "stereo/sample.h"
+#include "stereo/simd.h"
 
 namespace s3d {
 
@@ -59,6 +60,50 @@ void rasterShift(float* dst, const ItemBuffer& it) {
 // below c - 1/2) and is nearer. Unconditional loads and selects only: it vectorizes.
 namespace {
 
+#if S3D_HAVE_AVX2_PATHS
+// The SSE2 loop of positionsRange eight pixels at a time (simd.h), lane for lane, from pixel
+// x on, with gBefore the slope of pixel x - 1's right pair; returns where it stopped and adds
+// the occupied pixels to `occupied`.
+S3D_TARGET_AVX2 int positionsAvx2(float* srcX, const float* n, const float* o, const float* key,
+                                  const float* link, int x, int x1, float gBeforeScalar,
+                                  int& occupied) {
+  const __m256 inf = _mm256_set1_ps(kEmptyKey), half = _mm256_set1_ps(0.5f), eight = _mm256_set1_ps(8.f);
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.f);
+  const __m256i rotate = _mm256_setr_epi32(7, 0, 1, 2, 3, 4, 5, 6);
+  __m256 c = _mm256_add_ps(_mm256_set1_ps(float(x)), _mm256_setr_ps(0.5f, 1.5f, 2.5f, 3.5f, 4.5f, 5.5f, 6.5f, 7.5f));
+  __m256 gBefore = _mm256_set1_ps(gBeforeScalar);  // lane 7: pixel x - 1
+  __m256i count = _mm256_setzero_si256();
+  for (; x + 8 <= x1; x += 8, c = _mm256_add_ps(c, eight)) {
+    const __m256 n0 = _mm256_loadu_ps(n + x), nP = _mm256_loadu_ps(n + x + 1);
+    const __m256 o0 = _mm256_loadu_ps(o + x), oP = _mm256_loadu_ps(o + x + 1);
+    const __m256 k0 = _mm256_loadu_ps(key + x), kP = _mm256_loadu_ps(key + x + 1);
+    const __m256 l0 = _mm256_loadu_ps(link + x);
+    const __m256 left = _mm256_cmp_ps(n0, c, _CMP_GT_OS);
+    const __m256 linkedR = _mm256_cmp_ps(l0, zero, _CMP_NEQ_UQ);
+    const __m256 gR = _mm256_or_ps(_mm256_and_ps(linkedR, _mm256_div_ps(_mm256_sub_ps(oP, o0), _mm256_sub_ps(nP, n0))),
+                                   _mm256_andnot_ps(linkedR, one));
+    const __m256 gL = _mm256_blend_ps(_mm256_permutevar8x32_ps(gR, rotate),
+                                      _mm256_permutevar8x32_ps(gBefore, rotate), 0x01);
+    gBefore = gR;
+    const __m256 g = _mm256_or_ps(_mm256_and_ps(left, gL), _mm256_andnot_ps(left, gR));
+    const __m256 vOwn = _mm256_add_ps(o0, _mm256_mul_ps(_mm256_sub_ps(c, n0), g));
+    const __m256 otherWins = _mm256_andnot_ps(
+        left, _mm256_and_ps(_mm256_cmp_ps(l0, zero, _CMP_EQ_OQ),
+                            _mm256_and_ps(_mm256_cmp_ps(nP, _mm256_add_ps(c, half), _CMP_LE_OS),
+                                          _mm256_cmp_ps(kP, k0, _CMP_LT_OS))));
+    const __m256 vOther = _mm256_sub_ps(oP, half);
+    const __m256 v = _mm256_or_ps(_mm256_and_ps(otherWins, vOther), _mm256_andnot_ps(otherWins, vOwn));
+    const __m256 occ = _mm256_cmp_ps(k0, inf, _CMP_LT_OS);
+    _mm256_storeu_ps(srcX + x, _mm256_or_ps(_mm256_and_ps(occ, v), _mm256_andnot_ps(occ, half)));
+    count = _mm256_add_epi32(count, _mm256_srli_epi32(_mm256_castps_si256(occ), 31));
+  }
+  alignas(32) int32_t lanes[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), count);
+  for (int32_t v : lanes) occupied += v;
+  return x;
+}
+#endif
+
 // srcX of pixels [x0, x1) (see above); returns how many of them are Empty.
 int positionsRange(float* srcX, const ItemBuffer& it, int x0, int x1) {
   const float* n = it.newX.data() + 1;
@@ -71,14 +116,19 @@ int positionsRange(float* srcX, const ItemBuffer& it, int x0, int x1) {
   // as much again: it evaluates both slopes and reloads neighbours).
   const __m128 inf = _mm_set1_ps(kEmptyKey), half = _mm_set1_ps(0.5f), four = _mm_set1_ps(4.f);
   // Pixel centers, exact up to 2^23.
-  __m128 c = _mm_add_ps(_mm_set1_ps(float(x0)), _mm_setr_ps(0.5f, 1.5f, 2.5f, 3.5f));
-  __m128i occupiedCount = _mm_setzero_si128();
   // The slope across each pixel's right pair (x, x + 1): 1 without a link (the division of
   // an unlinked, possibly stale pair is masked). A pixel's left pair is the previous
   // pixel's right one: lanes shifted by one, carried from group to group.
   auto rightSlope = [&](int j) {
     return link[j] != 0.f ? (o[j + 1] - o[j]) / (n[j + 1] - n[j]) : 1.f;
   };
+  int occupiedWide = 0;
+#if S3D_HAVE_AVX2_PATHS
+  if (wideVectors() && x + 8 <= x1)
+    x = positionsAvx2(srcX, n, o, key, link, x, x1, rightSlope(x - 1), occupiedWide);
+#endif
+  __m128 c = _mm_add_ps(_mm_set1_ps(float(x)), _mm_setr_ps(0.5f, 1.5f, 2.5f, 3.5f));
+  __m128i occupiedCount = _mm_setzero_si128();
   __m128 gBefore = _mm_set1_ps(x + 4 <= x1 ? rightSlope(x - 1) : 1.f);  // lane 3: pixel x - 1
   for (; x + 4 <= x1; x += 4, c = _mm_add_ps(c, four)) {
     const __m128 n0 = _mm_loadu_ps(n + x), nP = _mm_loadu_ps(n + x + 1);
@@ -105,7 +155,7 @@ int positionsRange(float* srcX, const ItemBuffer& it, int x0, int x1) {
   }
   alignas(16) int32_t lanes[4];
   _mm_store_si128(reinterpret_cast<__m128i*>(lanes), occupiedCount);
-  empties = (x - x0) - (lanes[0] + lanes[1] + lanes[2] + lanes[3]);
+  empties = (x - x0) - occupiedWide - (lanes[0] + lanes[1] + lanes[2] + lanes[3]);
 #endif
   for (; x < x1; ++x) {
     const float c = float(x) + 0.5f;

@@ -16,6 +16,38 @@
 
 namespace s3d {
 
+#if S3D_HAVE_AVX2_PATHS
+namespace {
+// The SSE2 loop of tapsRange eight pixels at a time (simd.h), lane for lane; returns where it
+// stopped.
+S3D_TARGET_AVX2 size_t tapsAvx2(RasterRow& row, int last, int channels, size_t x, size_t x1) {
+  const float* __restrict srcX = row.srcX.data();
+  int32_t* __restrict tap0 = row.tap0.data();
+  int32_t* __restrict tap1 = row.tap1.data();
+  int32_t* __restrict nearest = row.nearest.data();
+  float* __restrict weight = row.weight.data();
+  const __m256 half = _mm256_set1_ps(0.5f), zero = _mm256_setzero_ps(), lastV = _mm256_set1_ps(float(last));
+  const __m256 chV = _mm256_set1_ps(float(channels));
+  const __m256i lastI = _mm256_set1_epi32(last), chI = _mm256_set1_epi32(channels);
+  for (; x + 8 <= x1; x += 8) {
+    __m256 p = _mm256_sub_ps(_mm256_loadu_ps(srcX + x), half);
+    p = _mm256_min_ps(_mm256_max_ps(p, zero), lastV);
+    const __m256i i = _mm256_cvttps_epi32(p);
+    const __m256 fi = _mm256_cvtepi32_ps(i);
+    const __m256 t = _mm256_sub_ps(p, fi);
+    const __m256i step = _mm256_cmpgt_epi32(lastI, i);
+    const __m256i off0 = _mm256_cvttps_epi32(_mm256_mul_ps(fi, chV));
+    const __m256i up = _mm256_and_si256(_mm256_castps_si256(_mm256_cmp_ps(t, half, _CMP_GE_OS)), step);
+    _mm256_storeu_ps(weight + x, t);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(tap0 + x), off0);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(tap1 + x), _mm256_add_epi32(off0, _mm256_and_si256(step, chI)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(nearest + x), _mm256_sub_epi32(i, up));
+  }
+  return x;
+}
+}  // namespace
+#endif
+
 void tapsRange(RasterRow& row, int srcWidth, int channels, size_t x0, size_t x1) {
   const float* __restrict srcX = row.srcX.data();
   int32_t* __restrict tap0 = row.tap0.data();
@@ -33,6 +65,9 @@ void tapsRange(RasterRow& row, int srcWidth, int channels, size_t x0, size_t x1)
 #if defined(__SSE2__)
   // Offsets as float products: exact below 2^24 elements per row.
   if (double(srcWidth) * channels < double(1 << 24)) {
+#if S3D_HAVE_AVX2_PATHS
+    if (wideVectors()) x = tapsAvx2(row, last, channels, x, x1);
+#endif
     const __m128 half = _mm_set1_ps(0.5f), zero = _mm_setzero_ps(), lastV = _mm_set1_ps(lastF);
     const __m128 chV = _mm_set1_ps(float(channels));
     const __m128i lastI = _mm_set1_epi32(last), chI = _mm_set1_epi32(channels);

@@ -124,7 +124,7 @@ void BM_StereoBothEyesSse2(benchmark::State& state) {
 
 // Finer: the general path alone (no chains of one shift), to see what content that is not
 // made of fronto-parallel surfaces costs. Not one of the three contenders.
-void BM_StereoBothEyesSlanted(benchmark::State& state) {
+void slanted(benchmark::State& state) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
   const auto& f = slantedFrame();
   const s3d::EyeView eyes[2] = {{"left", -0.5}, {"right", 0.5}};
@@ -135,6 +135,13 @@ void BM_StereoBothEyesSlanted(benchmark::State& state) {
     s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, {});
     benchmark::DoNotOptimize(out[0].color.data);
   }
+}
+void BM_StereoBothEyesSlanted(benchmark::State& state) { slanted(state); }
+void BM_StereoBothEyesSlantedSse2(benchmark::State& state) {
+  const bool was = s3d::wideVectors();
+  s3d::useWideVectors(false);
+  slanted(state);
+  s3d::useWideVectors(was);
 }
 
 void BM_TwoRemaps(benchmark::State& state) {
@@ -192,6 +199,7 @@ BENCHMARK(BM_StereoBothEyesCached)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond
 BENCHMARK(BM_StereoBothEyesStreaming)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_StereoBothEyesSse2)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_StereoBothEyesSlanted)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
+BENCHMARK(BM_StereoBothEyesSlantedSse2)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_TwoRemaps)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_MemcpySameBytes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 

@@ -27,14 +27,17 @@ struct WideVectorsDefault {
   ~WideVectorsDefault() { useWideVectors(was); }
 };
 
-// Row y mixes constant-depth blocks (chains), noise, slants, and (by y) invalid, zero,
-// negative, NaN and infinite values.
+// Row y mixes constant-depth blocks (chains), noise, slants, a few depths at random (ties
+// and unlinked neighbours), and (by y) invalid, zero, negative, NaN and infinite values.
 cv::Mat mixedDepth(int w, int h, std::mt19937& rng) {
   std::uniform_real_distribution<float> u(0.f, 1.f);
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   return test::depthFromFunction(w, h, [&](int x, int y) {
     const int block = (x + 3 * y) / 11;
-    float z = block % 3 == 0 ? 2.f + float(block % 5) : block % 3 == 1 ? 1.f + 9.f * u(rng) : 3.f + 0.05f * float(x);
+    float z = block % 4 == 0 ? 2.f + float(block % 5)
+              : block % 4 == 1 ? 1.f + 9.f * u(rng)
+              : block % 4 == 2 ? 3.f + 0.05f * float(x)
+                               : 1.5f + 0.5f * float(int(4.f * u(rng)));
     if (y % 5 == 1 && x % 13 == 0) z = (x / 13) % 4 == 0 ? nan : (x / 13) % 4 == 1 ? inf : (x / 13) % 4 == 2 ? 0.f : -1.f;
     return z;
   });
