@@ -1,7 +1,7 @@
 // Sampling of one output row (../shared/DESIGN.md, step 4, the filter half): per-pixel taps
 // and weights from the raster's source positions, and the samplers that read the source row
-// at them (nearest, linear, cubic; RGBA linear and chain spans in SSE2), streaming the
-// output rows to memory.
+// at them (nearest, linear, cubic; RGBA linear and chain spans in SSE2, taps and RGBA chain
+// spans also in AVX2, simd.h), storing rows through the cache or streaming them to memory.
 #include "stereo/sample.h"
 
 #include <algorithm>

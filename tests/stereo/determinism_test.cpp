@@ -10,13 +10,6 @@
 namespace s3d {
 namespace {
 
-bool identical(const cv::Mat& a, const cv::Mat& b) {
-  if (a.size() != b.size() || a.type() != b.type()) return false;
-  for (int y = 0; y < a.rows; ++y)
-    if (std::memcmp(a.ptr(y), b.ptr(y), a.cols * a.elemSize()) != 0) return false;
-  return true;
-}
-
 TEST(Determinism, IdenticalForAnyThreadCountAndBandSize) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(0.f, 1.f);
@@ -45,10 +38,10 @@ TEST(Determinism, IdenticalForAnyThreadCountAndBandSize) {
         continue;
       }
       for (size_t e = 0; e < 2; ++e) {
-        EXPECT_TRUE(identical(r[e].color, base[e].color)) << threads << " threads, band " << band;
-        EXPECT_TRUE(identical(r[e].depth, base[e].depth));
-        EXPECT_TRUE(identical(r[e].pixelClass, base[e].pixelClass));
-        EXPECT_TRUE(identical(r[e].parallaxPx, base[e].parallaxPx));
+        EXPECT_TRUE(test::bitIdentical(r[e].color, base[e].color)) << threads << " threads, band " << band;
+        EXPECT_TRUE(test::bitIdentical(r[e].depth, base[e].depth));
+        EXPECT_TRUE(test::bitIdentical(r[e].pixelClass, base[e].pixelClass));
+        EXPECT_TRUE(test::bitIdentical(r[e].parallaxPx, base[e].parallaxPx));
       }
     }
   }
@@ -80,8 +73,8 @@ TEST(Determinism, IdenticalWithCachedAndStreamingStores) {
       const auto a = reproject(color, depth, {}, rig, eyes, w - 16, cached);
       const auto b = reproject(color, depth, {}, rig, eyes, w - 16, streaming);
       for (size_t e = 0; e < 3; ++e) {
-        EXPECT_TRUE(identical(a[e].color, b[e].color)) << ch << " channels, filter " << int(f) << ", eye " << e;
-        EXPECT_TRUE(identical(a[e].depth, b[e].depth)) << ch << " channels, filter " << int(f) << ", eye " << e;
+        EXPECT_TRUE(test::bitIdentical(a[e].color, b[e].color)) << ch << " channels, filter " << int(f) << ", eye " << e;
+        EXPECT_TRUE(test::bitIdentical(a[e].depth, b[e].depth)) << ch << " channels, filter " << int(f) << ", eye " << e;
       }
     }
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Small synthetic frames for the stereo tests: built in the test, with analytic answers.
 
+#include <cstring>
 #include <functional>
 
 #include <opencv2/core.hpp>
@@ -44,6 +45,14 @@ inline EyeResult reprojectOne(const cv::Mat& color, const cv::Mat& depth, const 
   const EyeView eye{"eye", k};
   return reproject(color, depth, enc, rig, std::span<const EyeView>(&eye, 1),
                    outWidth > 0 ? outWidth : color.cols, settings)[0];
+}
+
+// Same size, type and bytes (empty planes equal empty planes).
+inline bool bitIdentical(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  for (int y = 0; y < a.rows; ++y)
+    if (std::memcmp(a.ptr(y), b.ptr(y), a.cols * a.elemSize()) != 0) return false;
+  return true;
 }
 
 inline int countClass(const cv::Mat& classes, PixelClass c) {

@@ -14,13 +14,6 @@
 namespace s3d {
 namespace {
 
-bool identical(const cv::Mat& a, const cv::Mat& b) {
-  if (a.size() != b.size() || a.type() != b.type()) return false;
-  for (int y = 0; y < a.rows; ++y)
-    if (std::memcmp(a.ptr(y), b.ptr(y), a.cols * a.elemSize()) != 0) return false;
-  return true;
-}
-
 // Restores the process-wide default when a test ends.
 struct WideVectorsDefault {
   bool was = wideVectors();
@@ -78,11 +71,11 @@ TEST(WideVectors, GiveTheSameBitsAsSse2) {
               useWideVectors(true);
               const auto wide = reproject(color, depth, enc, rig, eyes, w - 2 * margin, s);
               for (size_t e = 0; e < 3; ++e) {
-                ASSERT_TRUE(identical(narrow[e].color, wide[e].color))
+                ASSERT_TRUE(test::bitIdentical(narrow[e].color, wide[e].color))
                     << "width " << w << " kind " << int(enc.kind) << " margin " << margin << " eye " << e;
-                ASSERT_TRUE(identical(narrow[e].depth, wide[e].depth)) << "width " << w << " eye " << e;
+                ASSERT_TRUE(test::bitIdentical(narrow[e].depth, wide[e].depth)) << "width " << w << " eye " << e;
                 if (diag) {
-                  ASSERT_TRUE(identical(narrow[e].pixelClass, wide[e].pixelClass));
+                  ASSERT_TRUE(test::bitIdentical(narrow[e].pixelClass, wide[e].pixelClass));
                 }
               }
               ++cases;
