@@ -232,6 +232,7 @@ namespace {
 S3D_TARGET_AVX2 void spanLinear4Avx2(float* d, const float* a, size_t n, float t) {
   const __m256 tv = _mm256_set1_ps(t);
   size_t q = 0;
+#pragma GCC unroll 4  // a handful of instructions per two pixels: the loop's own overhead shows
   for (; q + 2 <= n; q += 2) {
     const __m256 a0 = _mm256_loadu_ps(a + 4 * q);
     const __m256 a1 = _mm256_loadu_ps(a + 4 * q + 4);
