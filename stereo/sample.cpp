@@ -229,19 +229,41 @@ void zeroEmpty(float* dst, int channels, const RasterRow& row) {
 namespace {
 #if S3D_HAVE_AVX2_PATHS
 // The RGBA chain span two pixels per operation (simd.h): the SSE2 loop's operations per lane.
-S3D_TARGET_AVX2 void spanLinear4Avx2(float* d, const float* a, size_t n, float t) {
+// stream: streaming stores, which want 32-byte aligned pairs (d 16-byte aligned: a first
+// single pixel aligns it).
+template <bool Stream>
+S3D_TARGET_AVX2 size_t spanPairsAvx2(float* d, const float* a, size_t q, size_t n, float t) {
   const __m256 tv = _mm256_set1_ps(t);
-  size_t q = 0;
 #pragma GCC unroll 4  // a handful of instructions per two pixels: the loop's own overhead shows
   for (; q + 2 <= n; q += 2) {
     const __m256 a0 = _mm256_loadu_ps(a + 4 * q);
     const __m256 a1 = _mm256_loadu_ps(a + 4 * q + 4);
-    _mm256_storeu_ps(d + 4 * q, _mm256_add_ps(_mm256_mul_ps(_mm256_sub_ps(a1, a0), tv), a0));
+    const __m256 v = _mm256_add_ps(_mm256_mul_ps(_mm256_sub_ps(a1, a0), tv), a0);
+    if constexpr (Stream)
+      _mm256_stream_ps(d + 4 * q, v);
+    else
+      _mm256_storeu_ps(d + 4 * q, v);
   }
-  if (q < n) {
+  return q;
+}
+
+void spanLinear4Avx2(float* d, const float* a, size_t n, float t, bool stream) {
+  auto single = [&](size_t q) {
     const __m128 a0 = _mm_loadu_ps(a + 4 * q), a1 = _mm_loadu_ps(a + 4 * q + 4);
-    _mm_storeu_ps(d + 4 * q, _mm_add_ps(_mm_mul_ps(_mm_sub_ps(a1, a0), _mm_set1_ps(t)), a0));
+    const __m128 v = _mm_add_ps(_mm_mul_ps(_mm_sub_ps(a1, a0), _mm_set1_ps(t)), a0);
+    if (stream)
+      _mm_stream_ps(d + 4 * q, v);
+    else
+      _mm_storeu_ps(d + 4 * q, v);
+  };
+  size_t q = 0;
+  if (stream) {
+    if (n > 0 && reinterpret_cast<uintptr_t>(d) % 32 != 0) single(q++);
+    q = spanPairsAvx2<true>(d, a, q, n, t);
+  } else {
+    q = spanPairsAvx2<false>(d, a, q, n, t);
   }
+  if (q < n) single(q);
 }
 #endif
 }  // namespace
@@ -257,8 +279,8 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
     const float* a = src + 4 * ptrdiff_t(x0 + base);
     float* d = dst + 4 * ptrdiff_t(x0);
 #if S3D_HAVE_AVX2_PATHS
-    if (!stream && wideVectors()) {  // streaming keeps to SSE2 (its 256-bit form wants 32-byte rows)
-      spanLinear4Avx2(d, a, n, t);
+    if (wideVectors() && (!stream || reinterpret_cast<uintptr_t>(d) % 16 == 0)) {
+      spanLinear4Avx2(d, a, n, t, stream);
       std::memcpy(depthDst + x0, depthSrc + x0 + nearestBase, n * sizeof(float));
       return;
     }

@@ -1,7 +1,7 @@
 // The AVX2 loops (simd.h) give the bits of the SSE2 ones: every depth kind, invalid, infinite
 // and NaN depths, chains and noisy rows, rows of every width around the vector sizes,
 // overscan, both eyes and the source's own view, every filter and fill, with and without
-// diagnostics.
+// diagnostics, rows stored through the cache or streamed.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -61,25 +61,27 @@ TEST(WideVectors, GiveTheSameBitsAsSse2) {
         rig.zMin = margin ? 1.5 : 0.0;
         for (Filter f : {Filter::Nearest, Filter::Linear, Filter::Cubic})
           for (HoleFill fill : {HoleFill::Stretch, HoleFill::Mirror, HoleFill::None})
-            for (bool diag : {false, true}) {
-              ReprojectSettings s;
-              s.filter = f;
-              s.fill = fill;
-              s.diagnostics = diag;
-              useWideVectors(false);
-              const auto narrow = reproject(color, depth, enc, rig, eyes, w - 2 * margin, s);
-              useWideVectors(true);
-              const auto wide = reproject(color, depth, enc, rig, eyes, w - 2 * margin, s);
-              for (size_t e = 0; e < 3; ++e) {
-                ASSERT_TRUE(test::bitIdentical(narrow[e].color, wide[e].color))
-                    << "width " << w << " kind " << int(enc.kind) << " margin " << margin << " eye " << e;
-                ASSERT_TRUE(test::bitIdentical(narrow[e].depth, wide[e].depth)) << "width " << w << " eye " << e;
-                if (diag) {
-                  ASSERT_TRUE(test::bitIdentical(narrow[e].pixelClass, wide[e].pixelClass));
+            for (bool diag : {false, true})
+              for (OutputStores stores : {OutputStores::Cached, OutputStores::Streaming}) {
+                ReprojectSettings s;
+                s.filter = f;
+                s.fill = fill;
+                s.diagnostics = diag;
+                s.stores = stores;
+                useWideVectors(false);
+                const auto narrow = reproject(color, depth, enc, rig, eyes, w - 2 * margin, s);
+                useWideVectors(true);
+                const auto wide = reproject(color, depth, enc, rig, eyes, w - 2 * margin, s);
+                for (size_t e = 0; e < 3; ++e) {
+                  ASSERT_TRUE(test::bitIdentical(narrow[e].color, wide[e].color))
+                      << "width " << w << " kind " << int(enc.kind) << " margin " << margin << " eye " << e;
+                  ASSERT_TRUE(test::bitIdentical(narrow[e].depth, wide[e].depth)) << "width " << w << " eye " << e;
+                  if (diag) {
+                    ASSERT_TRUE(test::bitIdentical(narrow[e].pixelClass, wide[e].pixelClass));
+                  }
                 }
+                ++cases;
               }
-              ++cases;
-            }
       }
     }
   }
