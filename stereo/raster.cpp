@@ -115,7 +115,6 @@ int positionsRange(float* srcX, const ItemBuffer& it, int x0, int x1) {
   // The same selects in SSE2 (GCC's own vectorization of the scalar loop below costs half
   // as much again: it evaluates both slopes and reloads neighbours).
   const __m128 inf = _mm_set1_ps(kEmptyKey), half = _mm_set1_ps(0.5f), four = _mm_set1_ps(4.f);
-  // Pixel centers, exact up to 2^23.
   // The slope across each pixel's right pair (x, x + 1): 1 without a link (the division of
   // an unlinked, possibly stale pair is masked). A pixel's left pair is the previous
   // pixel's right one: lanes shifted by one, carried from group to group.
@@ -127,6 +126,7 @@ int positionsRange(float* srcX, const ItemBuffer& it, int x0, int x1) {
   if (wideVectors() && x + 8 <= x1)
     x = positionsAvx2(srcX, n, o, key, link, x, x1, rightSlope(x - 1), occupiedWide);
 #endif
+  // Pixel centers, exact up to 2^23.
   __m128 c = _mm_add_ps(_mm_set1_ps(float(x)), _mm_setr_ps(0.5f, 1.5f, 2.5f, 3.5f));
   __m128i occupiedCount = _mm_setzero_si128();
   __m128 gBefore = _mm_set1_ps(x + 4 <= x1 ? rightSlope(x - 1) : 1.f);  // lane 3: pixel x - 1

@@ -22,7 +22,8 @@ enum class Filter { Nearest, Linear, Cubic };
 // cache line before writing it, but leave nothing in the cache; they pay only when the
 // outputs would not stay in it anyway. Auto streams when a call's output is larger than 3/4
 // of the last-level cache (the rule glibc's memcpy follows). On the 2-core bench VM (which
-// reports a 508 MB L3) cached stores convert the 1920x1080 bench frame 8-12% faster.
+// reports a 508 MB L3) cached stores were 8-16% faster with the SSE2 loops, within 2% with
+// the AVX2 ones (s3d_bench times both).
 enum class OutputStores { Auto, Cached, Streaming };
 
 // Class of the item that produced an output pixel.

@@ -279,7 +279,7 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
     const float* a = src + 4 * ptrdiff_t(x0 + base);
     float* d = dst + 4 * ptrdiff_t(x0);
 #if S3D_HAVE_AVX2_PATHS
-    if (wideVectors() && (!stream || reinterpret_cast<uintptr_t>(d) % 16 == 0)) {
+    if (wideVectors()) {  // stream implies a 16-byte aligned dst (sample.h), as the wide loop needs
       spanLinear4Avx2(d, a, n, t, stream);
       std::memcpy(depthDst + x0, depthSrc + x0 + nearestBase, n * sizeof(float));
       return;

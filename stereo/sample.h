@@ -27,7 +27,8 @@ void sampleRange(float* dst, float* depthDst, const float* src, const float* dep
 // A chain span: output pixels [x0, x1) show source position x + base + t (plus the
 // half-pixel center offsets), base an integer and t in [0, 1) the same for all, with every
 // tap inside the source row. The same taps and weights as computeTaps (and sampleCubic)
-// give for that position, without their clamps.
+// give for that position, without their clamps. stream: as for sampleRange (dst 16-byte
+// aligned).
 void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* __restrict src,
                 const float* __restrict depthSrc, int channels, int x0, int x1, int base, float t,
                 Filter filter, bool stream);

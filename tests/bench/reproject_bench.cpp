@@ -86,9 +86,8 @@ s3d::StereoRig rig() {
   return r;
 }
 
-void bothEyes(benchmark::State& state, const s3d::ReprojectSettings& settings) {
+void bothEyes(benchmark::State& state, const BenchFrame& f, const s3d::ReprojectSettings& settings = {}) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
-  const auto& f = frame();
   const s3d::EyeView eyes[2] = {{"left", -0.5}, {"right", 0.5}};
   const s3d::StereoRig r = rig();
   std::vector<s3d::EyeResult> out;  // reused: steady state of a sequence, as for the baselines
@@ -99,49 +98,42 @@ void bothEyes(benchmark::State& state, const s3d::ReprojectSettings& settings) {
   }
 }
 
+// The SSE2 loops only while it lives (what a CPU without AVX2 runs; simd.h).
+struct Sse2Only {
+  bool was = s3d::wideVectors();
+  Sse2Only() { s3d::useWideVectors(false); }
+  ~Sse2Only() { s3d::useWideVectors(was); }
+};
+
+s3d::ReprojectSettings withStores(s3d::OutputStores stores) {
+  s3d::ReprojectSettings s;
+  s.stores = stores;
+  return s;
+}
+
 // The contender: default settings (output stores chosen by OutputStores::Auto).
-void BM_StereoBothEyes(benchmark::State& state) { bothEyes(state, {}); }
+void BM_StereoBothEyes(benchmark::State& state) { bothEyes(state, frame()); }
 
 // Finer: the two ways of storing the output rows, whichever Auto picks on this machine.
 void BM_StereoBothEyesCached(benchmark::State& state) {
-  s3d::ReprojectSettings s;
-  s.stores = s3d::OutputStores::Cached;
-  bothEyes(state, s);
+  bothEyes(state, frame(), withStores(s3d::OutputStores::Cached));
 }
 void BM_StereoBothEyesStreaming(benchmark::State& state) {
-  s3d::ReprojectSettings s;
-  s.stores = s3d::OutputStores::Streaming;
-  bothEyes(state, s);
+  bothEyes(state, frame(), withStores(s3d::OutputStores::Streaming));
 }
 
-// Finer: SSE2 loops only (what a CPU without AVX2 runs; simd.h).
+// Finer: SSE2 loops only.
 void BM_StereoBothEyesSse2(benchmark::State& state) {
-  const bool was = s3d::wideVectors();
-  s3d::useWideVectors(false);
-  bothEyes(state, {});
-  s3d::useWideVectors(was);
+  const Sse2Only sse2;
+  bothEyes(state, frame());
 }
 
 // Finer: the general path alone (no chains of one shift), to see what content that is not
 // made of fronto-parallel surfaces costs. Not one of the three contenders.
-void slanted(benchmark::State& state) {
-  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, size_t(state.range(0)));
-  const auto& f = slantedFrame();
-  const s3d::EyeView eyes[2] = {{"left", -0.5}, {"right", 0.5}};
-  const s3d::StereoRig r = rig();
-  std::vector<s3d::EyeResult> out;
-  s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, {});
-  for (auto _ : state) {
-    s3d::reproject(out, f.color, f.depth, {}, r, eyes, kW, {});
-    benchmark::DoNotOptimize(out[0].color.data);
-  }
-}
-void BM_StereoBothEyesSlanted(benchmark::State& state) { slanted(state); }
+void BM_StereoBothEyesSlanted(benchmark::State& state) { bothEyes(state, slantedFrame()); }
 void BM_StereoBothEyesSlantedSse2(benchmark::State& state) {
-  const bool was = s3d::wideVectors();
-  s3d::useWideVectors(false);
-  slanted(state);
-  s3d::useWideVectors(was);
+  const Sse2Only sse2;
+  bothEyes(state, slantedFrame());
 }
 
 void BM_TwoRemaps(benchmark::State& state) {
