@@ -41,12 +41,6 @@ struct ItemBuffer {
   // (scattered items, linked), else 0; kLinkPadding zeros follow. Along a chain of such bins the
   // old x is the new x minus one constant, so the raster samples it with one weight.
   std::vector<float> same;
-  // Scatter scratch, per source pixel: bin, position (i + 0.5: the same for every row),
-  // landing position, shift, the link and `same` of the pair (i, i + 1) (offset by one:
-  // entry 0 is pair (-1, 0)), run starts as bits.
-  std::vector<int32_t> srcBin;
-  std::vector<float> srcOldX, srcNewX, srcShift, srcLink, srcSame;
-  std::vector<uint8_t> runStart;
   std::vector<int32_t> touched;   // pairs whose links the scatter has to test in full
   // Hole pass scratch: the pairs without a link, ascending, in the first unlinkedCount
   // entries (the vector keeps the size of a row's pairs: no push_back per entry).
@@ -72,14 +66,12 @@ void clearItems(ItemBuffer& items, int outWidth);
 // than the bin's (ties keep the leftmost source pixel). Positions outside [-1, W + 1)
 // go nowhere; so do pixels with key = +inf. Every other bin is left empty (no clearItems
 // needed first; positions of empty bins stay stale). Also writes every link and `same`, exactly as
-// linkItems (hole_fill.h) would: most pairs of bins hold consecutive source pixels of one
-// run, whose links follow from the source row; only the bins at run ends and those the
-// depth test decided get the full test. reuseSourceLinks: this buffer's previous call
-// scattered the same row with -k (the other eye of a symmetric pair), whose source links
-// are these (|k * step of dPx| is the same): they are kept, not computed again.
+// linkItems (hole_fill.h) would: most of a row lands as runs of consecutive source pixels on
+// consecutive bins, whose links follow from the shift step alone; only the pairs at run ends
+// and around the bins the depth test decided get the full test.
 // keysFinite: the caller promises that no key is +inf (keysAlwaysFinite of the depth kind);
 // the same result, without the per-pixel never-scattered test.
 void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int srcWidth,
-                  int marginPx, float k, bool reuseSourceLinks = false, bool keysFinite = false);
+                  int marginPx, float k, bool keysFinite = false);
 
 }  // namespace s3d

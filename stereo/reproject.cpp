@@ -176,10 +176,7 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
                     depthRow, ch, srcW, s.raster, settings.filter, stream);
         } else {
           sizeItems(s.items, outWidth);  // no clearItems: the scatter writes every bin
-          // The other eye of a symmetric pair shares this row's source links.
-          const bool mirrored = e > 0 && float(eyes[e - 1].k) == -k;
-          scatterItems(s.items, s.dPx.data(), s.key.data(), srcW, margin, k, mirrored,
-                       keysAlwaysFinite(enc.kind));
+          scatterItems(s.items, s.dPx.data(), s.key.data(), srcW, margin, k, keysAlwaysFinite(enc.kind));
           clock.lap(ls, kScatter);
           resolveScatteredHoles(s.items, settings.fill);  // the scatter wrote the links
           clock.lap(ls, kFill);

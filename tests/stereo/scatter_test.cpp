@@ -1,20 +1,45 @@
-// The scatter writes the same links as linkItems computes from the scattered items, and
-// empties every bin no pixel lands in.
+// The scatter puts in each bin what a plain depth-tested scatter would, writes the same links
+// as linkItems computes from the scattered items, and empties every bin no pixel lands in.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
 
 #include "stereo/hole_fill.h"
 #include "stereo/item_buffer.h"
+#include "stereo/simd.h"
 
 namespace s3d {
 namespace {
 
+// The scatter's definition, pixel by pixel into emptied bins: pixel i lands in bin
+// floor(i + 0.5 - margin + k * d) + 1 if that is one of the W + 2 bins, and wins it if its
+// key is smaller (ties keep the leftmost; a key of +inf never wins).
+ItemBuffer plainScatter(const std::vector<float>& d, const std::vector<float>& key, int margin,
+                        int outW, float k) {
+  ItemBuffer it;
+  clearItems(it, outW);
+  for (int i = 0; i < int(d.size()); ++i) {
+    const float s = k * d[size_t(i)];
+    const float x = float(i) + (0.5f - float(margin)) + s;
+    if (!(x >= -1.f && x < float(outW) + 1.f)) continue;
+    const size_t b = size_t(std::floor(x) + 1.f);
+    if (key[size_t(i)] < it.key[b]) {
+      it.key[b] = key[size_t(i)];
+      it.newX[b] = x;
+      it.oldX[b] = float(i) + 0.5f;
+      it.shift[b] = s;
+    }
+  }
+  return it;
+}
+
 // Random rows: flat and sloped runs, depth edges both ways (overlaps the depth test decides),
-// parallax beyond the frame, pixels never scattered, widths that are not multiples of 4.
-TEST(Scatter, WritesTheLinksThatLinkItemsComputesAndEmptiesStaleBins) {
+// parallax beyond the frame, pixels never scattered, widths that are not multiples of 4;
+// scattered with the vector loops of one width (simd.h).
+void scatterRandomRows() {
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> segLen(1, 30), level(-80, 80), slope(-3, 3), roll(0, 9);
   constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -39,6 +64,15 @@ TEST(Scatter, WritesTheLinksThatLinkItemsComputesAndEmptiesStaleBins) {
       scatterItems(it, d.data(), key.data(), srcW, margin, k);
       const std::vector<float> link = it.link, same = it.same;
       const int bins = outW + 2;
+      const ItemBuffer ref = plainScatter(d, key, margin, outW, k);
+      for (int j = 0; j < bins; ++j) {
+        const size_t b = size_t(j);
+        ASSERT_EQ(it.key[b], ref.key[b]) << "trial " << trial << " k " << k << " bin " << j;
+        if (!(ref.key[b] < kInf)) continue;
+        ASSERT_EQ(it.newX[b], ref.newX[b]) << "trial " << trial << " k " << k << " bin " << j;
+        ASSERT_EQ(it.oldX[b], ref.oldX[b]) << "trial " << trial << " k " << k << " bin " << j;
+        ASSERT_EQ(it.shift[b], ref.shift[b]) << "trial " << trial << " k " << k << " bin " << j;
+      }
       sizeItems(reused, outW);
       scatterItems(reused, d.data(), key.data(), srcW, margin, k);
       for (int j = 0; j < bins; ++j) {
@@ -60,7 +94,7 @@ TEST(Scatter, WritesTheLinksThatLinkItemsComputesAndEmptiesStaleBins) {
       sizeItems(plain, outW);
       sizeItems(told, outW);
       scatterItems(plain, d.data(), finiteKey.data(), srcW, margin, k);
-      scatterItems(told, d.data(), finiteKey.data(), srcW, margin, k, false, true);
+      scatterItems(told, d.data(), finiteKey.data(), srcW, margin, k, true);
       for (int j = 0; j < bins; ++j) {
         const size_t b = size_t(j);
         ASSERT_EQ(told.key[b], plain.key[b]) << "trial " << trial << " bin " << j;
@@ -72,17 +106,6 @@ TEST(Scatter, WritesTheLinksThatLinkItemsComputesAndEmptiesStaleBins) {
         ASSERT_EQ(told.shift[b], plain.shift[b]);
       }
       resolveHoles(reused, HoleFill::Stretch);  // leaves fill classes behind for the next row
-      // The other eye of a symmetric pair first, then this one reusing its source links.
-      ItemBuffer pair;
-      sizeItems(pair, outW);
-      scatterItems(pair, d.data(), key.data(), srcW, margin, -k);
-      scatterItems(pair, d.data(), key.data(), srcW, margin, k, true);
-      for (int j = 0; j < bins; ++j) {
-        const size_t b = size_t(j);
-        ASSERT_EQ(pair.key[b], it.key[b]) << "trial " << trial << " bin " << j;
-        ASSERT_EQ(pair.link[b], it.link[b]) << "trial " << trial << " bin " << j;
-        ASSERT_EQ(pair.same[b], it.same[b]) << "trial " << trial << " bin " << j;
-      }
       linkItems(it);
       for (int j = 0; j + 1 < bins; ++j) {
         ASSERT_EQ(link[size_t(j)], it.link[size_t(j)]) << "trial " << trial << " k " << k << " pair " << j;
@@ -98,6 +121,17 @@ TEST(Scatter, WritesTheLinksThatLinkItemsComputesAndEmptiesStaleBins) {
   EXPECT_LT(links, pairs);
   EXPECT_GT(sames, pairs / 20);
   EXPECT_LT(sames, links);
+}
+
+// With the AVX2 loops (where the CPU has them) and the SSE2 ones.
+TEST(Scatter, PlacesWhatAPlainScatterDoesWithTheLinksThatLinkItemsComputes) {
+  const bool wide = wideVectors();
+  for (const bool useWide : {true, false}) {
+    SCOPED_TRACE(useWide ? "wide vectors" : "SSE2");
+    useWideVectors(useWide);
+    scatterRandomRows();
+  }
+  useWideVectors(wide);
 }
 
 }  // namespace
