@@ -158,7 +158,7 @@ TEST(Agreement, FastKernelMatchesSlowReferenceOnSlantedAndNoisyRowsOfEveryWidth)
   }
 }
 
-// Eyes computed together share scratch (and a mirrored pair shares source links): each eye
+// Eyes computed together share scratch (an item buffer, rows of taps): each eye
 // is bit-identical to the same eye computed alone, whatever its companions.
 TEST(Agreement, EachEyeIsTheSameWithAnyCompanions) {
   std::mt19937 rng(13);
