@@ -105,9 +105,9 @@ int runRender(const RenderOptions& o) {
   for (int frame : frames) {
     const auto start = std::chrono::steady_clock::now();
     renderFrame(rf, scene, meshes, frame, settings, adaptation, &lighting);
-    writeRenderedFrame(dir, rf, scene, settings);
+    const cv::Mat centerRadiance = writeRenderedFrame(dir, rf, scene, settings);
     double stereoMs = 0;
-    if (o.stereo) stereoMs = writeSynthesizedEyes(dir / "synth", rf, scene, synth);
+    if (o.stereo) stereoMs = writeSynthesizedEyes(dir / "synth", rf, centerRadiance, scene, synth);
     if (!o.quiet) {
       const double totalMs =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -37,10 +37,11 @@ Attributes rigAttributes(const Camera& cam, const Scene& scene, const RenderedFr
   return a;
 }
 
-void writeView(const std::filesystem::path& path, const RenderedView& view, const Camera& cam,
-               const Scene& scene, const RenderedFrame& f, HdrFormat format) {
+// radiance: sceneRadianceRgba of the view.
+void writeView(const std::filesystem::path& path, const cv::Mat& radiance, const RenderedView& view,
+               const Camera& cam, const Scene& scene, const RenderedFrame& f, HdrFormat format) {
   ImageToWrite img;
-  img.pixels = sceneRadianceRgba(view, f.exposure.preExposure);
+  img.pixels = radiance;
   img.channels = {"R", "G", "B", "A"};
   img.transfer = Transfer::Linear;
   img.depth = view.gbuffer.depth;
@@ -82,11 +83,12 @@ cv::Mat sceneRadianceRgba(const RenderedView& view, double preExposure) {
   return rgba;
 }
 
-void writeRenderedFrame(const std::filesystem::path& dir, const RenderedFrame& f, const Scene& scene,
-                        const FrameSettings& settings) {
+cv::Mat writeRenderedFrame(const std::filesystem::path& dir, const RenderedFrame& f, const Scene& scene,
+                           const FrameSettings& settings) {
   const int frame = f.pose.frame;
   const Camera& cam = f.pose.camera;
-  writeView(framePath(dir, "center", frame, "exr"), f.center, cam, scene, f, settings.format);
+  cv::Mat centerRadiance = sceneRadianceRgba(f.center, f.exposure.preExposure);
+  writeView(framePath(dir, "center", frame, "exr"), centerRadiance, f.center, cam, scene, f, settings.format);
 
   ImageToWrite display;
   const cv::Mat shown = f.center.buffer.colRange(cam.overscanPx, cam.overscanPx + cam.width);
@@ -94,8 +96,13 @@ void writeRenderedFrame(const std::filesystem::path& dir, const RenderedFrame& f
   display.attributes = {kNoTimestamp};
   writeImage(framePath(dir, "display", frame, "png").string(), display, frame, PixelType::UInt8);
 
-  if (f.left) writeView(framePath(dir, "left", frame, "exr"), *f.left, f.leftCamera, scene, f, settings.format);
-  if (f.right) writeView(framePath(dir, "right", frame, "exr"), *f.right, f.rightCamera, scene, f, settings.format);
+  if (f.left)
+    writeView(framePath(dir, "left", frame, "exr"), sceneRadianceRgba(*f.left, f.exposure.preExposure), *f.left,
+              f.leftCamera, scene, f, settings.format);
+  if (f.right)
+    writeView(framePath(dir, "right", frame, "exr"), sceneRadianceRgba(*f.right, f.exposure.preExposure), *f.right,
+              f.rightCamera, scene, f, settings.format);
+  return centerRadiance;
 }
 
 void writeSplitDisplay(const std::filesystem::path& dir, const cv::Mat& buffer, double bufferExposure, int frame) {
@@ -105,14 +112,14 @@ void writeSplitDisplay(const std::filesystem::path& dir, const cv::Mat& buffer, 
   writeImage(framePath(dir, "display", frame, "png").string(), display, frame, PixelType::UInt8);
 }
 
-double writeSynthesizedEyes(const std::filesystem::path& dir, const RenderedFrame& f, const Scene& scene,
-                            std::vector<EyeResult>& eyes) {
+double writeSynthesizedEyes(const std::filesystem::path& dir, const RenderedFrame& f, const cv::Mat& centerRadiance,
+                            const Scene& scene, std::vector<EyeResult>& eyes) {
   const Camera& cam = f.pose.camera;
   const auto start = std::chrono::steady_clock::now();
   // The color as center.####.exr holds it (half), so that `render --stereo` gives what
   // `s3d convert` of the written center view gives.
-  cv::Mat color = sceneRadianceRgba(f.center, f.exposure.preExposure), half;
-  color.convertTo(half, CV_16F);
+  cv::Mat color, half;
+  centerRadiance.convertTo(half, CV_16F);
   half.convertTo(color, CV_32F);
   const EyeView views[2] = {{"left", -0.5}, {"right", 0.5}};
   reproject(eyes, color, f.center.gbuffer.depth, DepthEncoding{}, stereoRigOf(cam, scene.stereo), views,

@@ -24,16 +24,18 @@ cv::Mat sceneRadianceRgba(const RenderedView& view, double preExposure);
 // s3d:fovDeg, s3d:interaxial, s3d:convergence, s3d:zMin, s3d:dBackPx, s3d:dFrontPx (the clamps
 // that are on), s3d:near, s3d:far, s3d:overscanPx, s3d:eyeK, s3d:exposure, s3d:preExposure and
 // s3d:hdrFormat. Every file is written atomically; errors are IoError naming file and frame.
-void writeRenderedFrame(const std::filesystem::path& dir, const RenderedFrame& f, const Scene& scene,
-                        const FrameSettings& settings);
+// Returns the center view's radiance as written (sceneRadianceRgba), for writeSynthesizedEyes.
+cv::Mat writeRenderedFrame(const std::filesystem::path& dir, const RenderedFrame& f, const Scene& scene,
+                           const FrameSettings& settings);
 
 // Writes a split-screen frame's composite as DIR/display.####.png (tone-mapped sRGB).
 void writeSplitDisplay(const std::filesystem::path& dir, const cv::Mat& buffer, double bufferExposure, int frame);
 
-// Synthesizes both eyes from f's center view as center.####.exr stores it (half color) with stereoRigOf (into `eyes`, reused across
-// frames) and writes DIR/left.####.exr and DIR/right.####.exr. Returns the conversion time
+// Synthesizes both eyes from f's center view as center.####.exr stores it (centerRadiance, from
+// writeRenderedFrame, as half) and its depth, with stereoRigOf (into `eyes`, reused across
+// frames), and writes DIR/left.####.exr and DIR/right.####.exr. Returns the conversion time
 // (ms, without writing).
-double writeSynthesizedEyes(const std::filesystem::path& dir, const RenderedFrame& f, const Scene& scene,
-                            std::vector<EyeResult>& eyes);
+double writeSynthesizedEyes(const std::filesystem::path& dir, const RenderedFrame& f, const cv::Mat& centerRadiance,
+                            const Scene& scene, std::vector<EyeResult>& eyes);
 
 }  // namespace s3d::cli
