@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace s3d {
 
@@ -69,32 +70,68 @@ ColorLut readCubeLut(const std::filesystem::path& file) {
   return lut;
 }
 
-cv::Vec3f applyLut(const ColorLut& lut, cv::Vec3f c) {
-  const int n = lut.size;
-  int i0[3];
-  float t[3];
+namespace {
+
+// The cell of c (clamped to [0, 1], NaN as 0) in a LUT of n nodes an axis: the index of its
+// first entry, and the weights along red, green and blue. scale = n - 1.
+inline std::size_t cellOf(const cv::Vec3f& c, int n, float scale, float t[3]) {
+  std::size_t i[3];
   for (int k = 0; k < 3; ++k) {
-    const float v = std::isnan(c[k]) ? 0.0f : std::clamp(c[k], 0.0f, 1.0f) * float(n - 1);
-    i0[k] = std::min(int(v), n - 2);
-    t[k] = v - float(i0[k]);
+    float v = c[k] > 0.0f ? c[k] : 0.0f;  // NaN fails the test: 0
+    v = (v < 1.0f ? v : 1.0f) * scale;
+    const int f = int(v);
+    const int i0 = f < n - 2 ? f : n - 2;
+    i[k] = std::size_t(i0);
+    t[k] = v - float(i0);
   }
-  auto at = [&](int dr, int dg, int db) -> const cv::Vec3f& {
-    return lut.table[std::size_t((i0[0] + dr) + n * ((i0[1] + dg) + n * (i0[2] + db)))];
-  };
-  cv::Vec3f out(0, 0, 0);
-  for (int k = 0; k < 8; ++k) {
-    const int dr = k & 1, dg = (k >> 1) & 1, db = k >> 2;
-    const float w = (dr ? t[0] : 1 - t[0]) * (dg ? t[1] : 1 - t[1]) * (db ? t[2] : 1 - t[2]);
-    out += w * at(dr, dg, db);
+  return i[0] + std::size_t(n) * (i[1] + std::size_t(n) * i[2]);
+}
+
+// Trilinear lookup as seven lerps: four along red (neighbouring entries), two along green,
+// one along blue.
+inline cv::Vec3f lookup(const cv::Vec3f* table, int n, float scale, const cv::Vec3f& c) {
+  float t[3];
+  const float* p = table[cellOf(c, n, scale, t)].val;
+  const std::size_t gStep = std::size_t(n), bStep = gStep * gStep;
+  auto lerp = [](float a, float b, float w) { return a + w * (b - a); };
+  cv::Vec3f out;
+  for (int k = 0; k < 3; ++k) {
+    const float c00 = lerp(p[k], p[3 + k], t[0]);
+    const float c10 = lerp(p[3 * gStep + k], p[3 * gStep + 3 + k], t[0]);
+    const float c01 = lerp(p[3 * bStep + k], p[3 * bStep + 3 + k], t[0]);
+    const float c11 = lerp(p[3 * (bStep + gStep) + k], p[3 * (bStep + gStep) + 3 + k], t[0]);
+    out[k] = lerp(lerp(c00, c10, t[1]), lerp(c01, c11, t[1]), t[2]);
   }
   return out;
 }
 
+}  // namespace
+
+cv::Vec3f applyLut(const ColorLut& lut, cv::Vec3f c) {
+  return lookup(lut.table.data(), lut.size, float(lut.size - 1), c);
+}
+
 void applyLut(cv::Mat& rgb, const ColorLut& lut) {
   CV_Assert(rgb.type() == CV_32FC3 && lut.size >= 2 && lut.table.size() == std::size_t(lut.size) * lut.size * lut.size);
+  // The table as four floats an entry (the fourth unused): each tap is one vector load, and
+  // the lerps run on r, g, b at once, lookup()'s operations per lane (the same results).
+  typedef float Float4 __attribute__((vector_size(16)));
+  std::vector<Float4> table(lut.table.size());
+  for (std::size_t q = 0; q < table.size(); ++q) table[q] = Float4{lut.table[q][0], lut.table[q][1], lut.table[q][2], 0.0f};
+  const int n = lut.size;
+  const float scale = float(n - 1);
+  const std::size_t gStep = std::size_t(n), bStep = gStep * gStep;
   tbb::parallel_for(0, rgb.rows, [&](int y) {
-    cv::Vec3f* p = rgb.ptr<cv::Vec3f>(y);
-    for (int x = 0; x < rgb.cols; ++x) p[x] = applyLut(lut, p[x]);
+    cv::Vec3f* px = rgb.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < rgb.cols; ++x) {
+      float t[3];
+      const Float4* p = table.data() + cellOf(px[x], n, scale, t);
+      auto lerp = [](Float4 a, Float4 b, float w) { return a + w * (b - a); };
+      const Float4 c00 = lerp(p[0], p[1], t[0]), c10 = lerp(p[gStep], p[gStep + 1], t[0]);
+      const Float4 c01 = lerp(p[bStep], p[bStep + 1], t[0]), c11 = lerp(p[bStep + gStep], p[bStep + gStep + 1], t[0]);
+      const Float4 o = lerp(lerp(c00, c10, t[1]), lerp(c01, c11, t[1]), t[2]);
+      px[x] = cv::Vec3f(o[0], o[1], o[2]);
+    }
   });
 }
 

@@ -1,12 +1,13 @@
 // Colour grading through a 3D LUT: the identity LUT is the identity, trilinear
-// interpolation reproduces an affine grade exactly between nodes, and bad .cube files are
-// errors that name the file and the line.
+// interpolation reproduces an affine grade exactly between nodes, an image is graded as its
+// pixels one by one, and bad .cube files are errors that name the file and the line.
 #include "render/post/color_lut.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <random>
 #include <unistd.h>
@@ -42,6 +43,28 @@ TEST(ColorLut, OutOfRangeAndNaNInputsAreClampedNotPropagated) {
   for (cv::Vec3f c : {cv::Vec3f(-5, 2, 0.5f), cv::Vec3f(nan, 0.5f, std::numeric_limits<float>::infinity())}) {
     const cv::Vec3f o = applyLut(lut, c);
     for (int k = 0; k < 3; ++k) EXPECT_TRUE(o[k] >= 0 && o[k] <= 1) << o;
+  }
+}
+
+TEST(ColorLut, AnImageIsGradedExactlyAsItsPixelsOneByOne) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(-0.2f, 1.2f);
+  const float specials[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(), 0.0f, 1.0f, -0.0f, 1e-40f};
+  for (const ColorLut& lut : {lookLut(1.2f, 0.8f, 0.5f, 33), identityLut(2), lookLut(0.9f, 1.3f, -1.0f, 5)}) {
+    cv::Mat img(7, 61, CV_32FC3);
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x)
+        for (int k = 0; k < 3; ++k)
+          img.at<cv::Vec3f>(y, x)[k] = (x + 3 * y + k) % 9 == 0 ? specials[(x + y + k) % 7] : u(rng);
+    cv::Mat graded = img.clone();
+    applyLut(graded, lut);
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const cv::Vec3f want = applyLut(lut, img.at<cv::Vec3f>(y, x)), got = graded.at<cv::Vec3f>(y, x);
+        for (int k = 0; k < 3; ++k)
+          ASSERT_EQ(got[k], want[k]) << "size " << lut.size << " pixel " << x << "," << y << " input " << img.at<cv::Vec3f>(y, x);
+      }
   }
 }
 
