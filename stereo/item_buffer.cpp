@@ -11,6 +11,7 @@
 #include "stereo/item_buffer.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstring>
@@ -94,20 +95,20 @@ inline void scatterPixel(ItemBuffer& it, Walk& w, const float* dPx, const float*
   placePixel(it, w, i, x, s, b, key[i], i > 0 ? k * dPx[i - 1] : 0.f, bins);
 }
 
-// A group of n (4 or 8) pixels from i that the vector loop computed but cannot place as a
-// block: each lane through the walk (x, s and bins as the vector loop computed them).
-template <int N>
+// The first n lanes of a group of pixels from i that the vector loop computed but cannot
+// place as a block: each through the walk (x, s and bins as the vector loop computed them).
 inline void placeLanes(ItemBuffer& it, Walk& w, const float* dPx, const float* key, int i,
-                       float k, const float (&x)[N], const float (&s)[N], const int32_t (&b)[N],
-                       int bins) {
-  for (int q = 0; q < N; ++q)
+                       float k, const float* x, const float* s, const int32_t* b, int bins, int n) {
+  for (int q = 0; q < n; ++q)
     placePixel(it, w, i + q, x[q], s[q], b[q], key[i + q], q > 0 ? s[q - 1] : k * dPx[i - 1], bins);
 }
 
-// The common case of a vector group: its n pixels land on n consecutive bins b0 .. b0 + n - 1,
-// all above `top` (b0 >= 1, so that the pair on its left exists): placed as a block.
-inline bool groupFits(const Walk& w, int b0, int n, int bins) {
-  return b0 > w.top && b0 >= 1 && b0 + n <= bins;
+// How many of a group's first lanes go as a block: the leading lanes that land on consecutive
+// bins from b0 (consecutive: bits, lane 0 first), all above `top`, b0 >= 1 (so that the pair
+// on its left exists), inside the bins. 0: lane 0 needs the walk.
+inline int blockLanes(const Walk& w, int b0, unsigned consecutive, int bins) {
+  if (b0 <= w.top || b0 < 1) return 0;
+  return std::min(std::countr_one(consecutive), bins - b0);
 }
 
 // The bins' arrays as plain pointers: locals that no store of the loops can alias.
@@ -176,6 +177,25 @@ S3D_TARGET_AVX2 inline void place8(const Bins& b, const Group8& g, const float* 
   std::memset(b.cls + q, uint8_t(PixelClass::Source), 8);
 }
 
+// Lanes 0 .. n - 1 of g (1 <= n <= 8) as place8 puts them, the other lanes left out.
+S3D_TARGET_AVX2 inline void placeFirst8(const Bins& b, const Group8& g, const float* dPx, int i,
+                                        float k, size_t q, int n) {
+  if (n == 8) return place8(b, g, dPx, i, k, q);
+  const __m256i lanes = _mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  _mm256_maskstore_ps(b.newX + q, lanes, g.x);
+  _mm256_maskstore_ps(b.oldX + q, lanes, _mm256_add_ps(_mm256_setr_ps(0.5f, 1.5f, 2.5f, 3.5f, 4.5f, 5.5f, 6.5f, 7.5f),
+                                                       _mm256_set1_ps(float(i))));
+  _mm256_maskstore_ps(b.key + q, lanes, g.key);
+  _mm256_maskstore_ps(b.shift + q, lanes, g.s);
+  const __m256 dS = _mm256_sub_ps(g.s, _mm256_mul_ps(_mm256_set1_ps(k), _mm256_loadu_ps(dPx + i - 1)));
+  const __m256 absDS = _mm256_and_ps(dS, _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff)));
+  _mm256_maskstore_ps(b.link + q - 1, lanes,
+                      _mm256_and_ps(_mm256_cmp_ps(absDS, _mm256_set1_ps(kContinuousShiftPx), _CMP_LT_OS), _mm256_set1_ps(1.f)));
+  _mm256_maskstore_ps(b.same + q - 1, lanes,
+                      _mm256_and_ps(_mm256_cmp_ps(dS, _mm256_setzero_ps(), _CMP_EQ_OQ), _mm256_set1_ps(1.f)));
+  std::memset(b.cls + q, uint8_t(PixelClass::Source), size_t(n));
+}
+
 // The SSE2 loop of scatterRow eight pixels at a time (simd.h), from pixel i >= 1; returns
 // where it stopped.
 template <bool AllScattered>
@@ -197,23 +217,30 @@ S3D_TARGET_AVX2 int scatterAvx2(ItemBuffer& it, Walk& w, const float* dPx, const
       w.top = top;
       if (i + 8 > srcWidth) break;
     }
+    // The group that stopped it: its leading lanes as a block (after a gap, or up to a
+    // rounding hole or an overlap; the next group starts after them), else the lanes before
+    // the first one landing above `top` through the walk (at least one; the next group
+    // starts at that lane).
     const Group8 g = land8(dPx, key, i, k, origin, hi);
     const int b0 = _mm256_cvtsi256_si32(g.bin);
-    if (fitting8<AllScattered>(g, _mm256_add_epi32(_mm256_set1_epi32(b0), iota)) == 0xff &&
-        groupFits(w, b0, 8, bins)) {
+    const int n = blockLanes(w, b0, unsigned(fitting8<AllScattered>(g, _mm256_add_epi32(_mm256_set1_epi32(b0), iota))), bins);
+    if (n > 0) {
       if (!(b0 == w.top + 1 && w.prevOnTop)) openGap(it, w, b0);
-      place8(b, g, dPx, i, k, size_t(b0));
-      w.top = b0 + 7;
+      placeFirst8(b, g, dPx, i, k, size_t(b0), n);
+      w.top = b0 + n - 1;
       w.prevOnTop = true;
+      i += n;
     } else {
       alignas(32) float xs[8], ss[8];
       alignas(32) int32_t bs[8];
       _mm256_store_ps(xs, g.x);
       _mm256_store_ps(ss, g.s);
       _mm256_store_si256(reinterpret_cast<__m256i*>(bs), g.bin);
-      placeLanes<8>(it, w, dPx, key, i, k, xs, ss, bs, bins);
+      const unsigned above = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(g.bin, _mm256_set1_epi32(w.top)))));
+      const int m = std::max(1, above != 0 ? std::countr_zero(above) : 8);
+      placeLanes(it, w, dPx, key, i, k, xs, ss, bs, bins, m);
+      i += m;
     }
-    i += 8;
   }
   return i;
 }
@@ -278,10 +305,12 @@ int scatterSse2(ItemBuffer& it, Walk& w, const float* dPx, const float* key, int
       w.top = top;
       if (i + 4 > srcWidth) break;
     }
+    // The group that stopped it: a block after a gap, else its lanes through the walk (SSE2
+    // has no masked store for a part of it).
     const Group4 g = land4(dPx, key, i, k, origin, hi);
     const int b0 = _mm_cvtsi128_si32(g.bin);
-    if (fitting4<AllScattered>(g, _mm_add_epi32(_mm_set1_epi32(b0), iota)) == 0xf &&
-        groupFits(w, b0, 4, bins)) {
+    const int n = blockLanes(w, b0, unsigned(fitting4<AllScattered>(g, _mm_add_epi32(_mm_set1_epi32(b0), iota))), bins);
+    if (n == 4) {
       if (!(b0 == w.top + 1 && w.prevOnTop)) openGap(it, w, b0);
       place4(b, g, dPx, i, k, size_t(b0));
       w.top = b0 + 3;
@@ -292,7 +321,7 @@ int scatterSse2(ItemBuffer& it, Walk& w, const float* dPx, const float* key, int
       _mm_store_ps(xs, g.x);
       _mm_store_ps(ss, g.s);
       _mm_store_si128(reinterpret_cast<__m128i*>(bs), g.bin);
-      placeLanes<4>(it, w, dPx, key, i, k, xs, ss, bs, bins);
+      placeLanes(it, w, dPx, key, i, k, xs, ss, bs, bins, 4);
     }
     i += 4;
   }
