@@ -29,10 +29,13 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// The scatter's walk state: the highest bin written so far (every bin above it is still
+// The scatter's walk state: the highest bin written so far (every bin above it counts as
 // empty), and whether that bin holds the previous source pixel, placed there without a depth
 // test (then the pair it forms with the next pixel's bin, if that is top + 1, is a pair of
-// consecutive source pixels: its link follows from the shift step alone).
+// consecutive source pixels: its link follows from the shift step alone). Nothing above top
+// is read before it is written (a placement writes its bin, a gap empties its bins and
+// unlinks their pairs, the end of the row empties the rest), so a block may store whole
+// vectors: lanes past its part land above the new top.
 struct Walk {
   int top = -1;
   bool prevOnTop = false;
@@ -105,10 +108,10 @@ inline void placeLanes(ItemBuffer& it, Walk& w, const float* dPx, const float* k
 
 // How many of a group's first lanes go as a block: the leading lanes that land on consecutive
 // bins from b0 (consecutive: bits, lane 0 first), all above `top`, b0 >= 1 (so that the pair
-// on its left exists), inside the bins. 0: lane 0 needs the walk.
-inline int blockLanes(const Walk& w, int b0, unsigned consecutive, int bins) {
-  if (b0 <= w.top || b0 < 1) return 0;
-  return std::min(std::countr_one(consecutive), bins - b0);
+// on its left exists), the group's whole store inside the bins. 0: lane 0 needs the walk.
+inline int blockLanes(const Walk& w, int b0, unsigned consecutive, int lanes, int bins) {
+  if (b0 <= w.top || b0 < 1 || b0 + lanes > bins) return 0;
+  return std::countr_one(consecutive);
 }
 
 // The bins' arrays as plain pointers: locals that no store of the loops can alias.
@@ -177,25 +180,6 @@ S3D_TARGET_AVX2 inline void place8(const Bins& b, const Group8& g, const float* 
   std::memset(b.cls + q, uint8_t(PixelClass::Source), 8);
 }
 
-// Lanes 0 .. n - 1 of g (1 <= n <= 8) as place8 puts them, the other lanes left out.
-S3D_TARGET_AVX2 inline void placeFirst8(const Bins& b, const Group8& g, const float* dPx, int i,
-                                        float k, size_t q, int n) {
-  if (n == 8) return place8(b, g, dPx, i, k, q);
-  const __m256i lanes = _mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-  _mm256_maskstore_ps(b.newX + q, lanes, g.x);
-  _mm256_maskstore_ps(b.oldX + q, lanes, _mm256_add_ps(_mm256_setr_ps(0.5f, 1.5f, 2.5f, 3.5f, 4.5f, 5.5f, 6.5f, 7.5f),
-                                                       _mm256_set1_ps(float(i))));
-  _mm256_maskstore_ps(b.key + q, lanes, g.key);
-  _mm256_maskstore_ps(b.shift + q, lanes, g.s);
-  const __m256 dS = _mm256_sub_ps(g.s, _mm256_mul_ps(_mm256_set1_ps(k), _mm256_loadu_ps(dPx + i - 1)));
-  const __m256 absDS = _mm256_and_ps(dS, _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff)));
-  _mm256_maskstore_ps(b.link + q - 1, lanes,
-                      _mm256_and_ps(_mm256_cmp_ps(absDS, _mm256_set1_ps(kContinuousShiftPx), _CMP_LT_OS), _mm256_set1_ps(1.f)));
-  _mm256_maskstore_ps(b.same + q - 1, lanes,
-                      _mm256_and_ps(_mm256_cmp_ps(dS, _mm256_setzero_ps(), _CMP_EQ_OQ), _mm256_set1_ps(1.f)));
-  std::memset(b.cls + q, uint8_t(PixelClass::Source), size_t(n));
-}
-
 // The SSE2 loop of scatterRow eight pixels at a time (simd.h), from pixel i >= 1; returns
 // where it stopped.
 template <bool AllScattered>
@@ -223,10 +207,10 @@ S3D_TARGET_AVX2 int scatterAvx2(ItemBuffer& it, Walk& w, const float* dPx, const
     // starts at that lane).
     const Group8 g = land8(dPx, key, i, k, origin, hi);
     const int b0 = _mm256_cvtsi256_si32(g.bin);
-    const int n = blockLanes(w, b0, unsigned(fitting8<AllScattered>(g, _mm256_add_epi32(_mm256_set1_epi32(b0), iota))), bins);
+    const int n = blockLanes(w, b0, unsigned(fitting8<AllScattered>(g, _mm256_add_epi32(_mm256_set1_epi32(b0), iota))), 8, bins);
     if (n > 0) {
       if (!(b0 == w.top + 1 && w.prevOnTop)) openGap(it, w, b0);
-      placeFirst8(b, g, dPx, i, k, size_t(b0), n);
+      place8(b, g, dPx, i, k, size_t(b0));
       w.top = b0 + n - 1;
       w.prevOnTop = true;
       i += n;
@@ -305,25 +289,27 @@ int scatterSse2(ItemBuffer& it, Walk& w, const float* dPx, const float* key, int
       w.top = top;
       if (i + 4 > srcWidth) break;
     }
-    // The group that stopped it: a block after a gap, else its lanes through the walk (SSE2
-    // has no masked store for a part of it).
+    // The group that stopped it, as in the AVX2 loop.
     const Group4 g = land4(dPx, key, i, k, origin, hi);
     const int b0 = _mm_cvtsi128_si32(g.bin);
-    const int n = blockLanes(w, b0, unsigned(fitting4<AllScattered>(g, _mm_add_epi32(_mm_set1_epi32(b0), iota))), bins);
-    if (n == 4) {
+    const int n = blockLanes(w, b0, unsigned(fitting4<AllScattered>(g, _mm_add_epi32(_mm_set1_epi32(b0), iota))), 4, bins);
+    if (n > 0) {
       if (!(b0 == w.top + 1 && w.prevOnTop)) openGap(it, w, b0);
       place4(b, g, dPx, i, k, size_t(b0));
-      w.top = b0 + 3;
+      w.top = b0 + n - 1;
       w.prevOnTop = true;
+      i += n;
     } else {
       alignas(16) float xs[4], ss[4];
       alignas(16) int32_t bs[4];
       _mm_store_ps(xs, g.x);
       _mm_store_ps(ss, g.s);
       _mm_store_si128(reinterpret_cast<__m128i*>(bs), g.bin);
-      placeLanes(it, w, dPx, key, i, k, xs, ss, bs, bins, 4);
+      const unsigned above = unsigned(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(g.bin, _mm_set1_epi32(w.top)))));
+      const int m = std::max(1, above != 0 ? std::countr_zero(above) : 4);
+      placeLanes(it, w, dPx, key, i, k, xs, ss, bs, bins, m);
+      i += m;
     }
-    i += 4;
   }
   return i;
 }
