@@ -87,34 +87,30 @@ inline std::size_t cellOf(const cv::Vec3f& c, int n, float scale, float t[3]) {
   return i[0] + std::size_t(n) * (i[1] + std::size_t(n) * i[2]);
 }
 
-// Trilinear lookup as seven lerps: four along red (neighbouring entries), two along green,
-// one along blue.
-inline cv::Vec3f lookup(const cv::Vec3f* table, int n, float scale, const cv::Vec3f& c) {
-  float t[3];
-  const float* p = table[cellOf(c, n, scale, t)].val;
-  const std::size_t gStep = std::size_t(n), bStep = gStep * gStep;
-  auto lerp = [](float a, float b, float w) { return a + w * (b - a); };
-  cv::Vec3f out;
-  for (int k = 0; k < 3; ++k) {
-    const float c00 = lerp(p[k], p[3 + k], t[0]);
-    const float c10 = lerp(p[3 * gStep + k], p[3 * gStep + 3 + k], t[0]);
-    const float c01 = lerp(p[3 * bStep + k], p[3 * bStep + 3 + k], t[0]);
-    const float c11 = lerp(p[3 * (bStep + gStep) + k], p[3 * (bStep + gStep) + 3 + k], t[0]);
-    out[k] = lerp(lerp(c00, c10, t[1]), lerp(c01, c11, t[1]), t[2]);
-  }
-  return out;
+// Trilinear interpolation in the cell whose first entry is p (entries of r, g, b: cv::Vec3f,
+// or four floats for the image loop) as seven lerps: four along red (neighbouring entries),
+// two along green (gStep entries on), one along blue (bStep). The same operations per channel
+// for either entry type, hence the same results.
+template <class Entry>
+inline Entry trilinear(const Entry* p, std::size_t gStep, std::size_t bStep, const float t[3]) {
+  auto lerp = [](const Entry& a, const Entry& b, float w) { return a + w * (b - a); };
+  const Entry c00 = lerp(p[0], p[1], t[0]), c10 = lerp(p[gStep], p[gStep + 1], t[0]);
+  const Entry c01 = lerp(p[bStep], p[bStep + 1], t[0]), c11 = lerp(p[bStep + gStep], p[bStep + gStep + 1], t[0]);
+  return lerp(lerp(c00, c10, t[1]), lerp(c01, c11, t[1]), t[2]);
 }
 
 }  // namespace
 
 cv::Vec3f applyLut(const ColorLut& lut, cv::Vec3f c) {
-  return lookup(lut.table.data(), lut.size, float(lut.size - 1), c);
+  const std::size_t n = std::size_t(lut.size);
+  float t[3];
+  return trilinear(lut.table.data() + cellOf(c, lut.size, float(lut.size - 1), t), n, n * n, t);
 }
 
 void applyLut(cv::Mat& rgb, const ColorLut& lut) {
   CV_Assert(rgb.type() == CV_32FC3 && lut.size >= 2 && lut.table.size() == std::size_t(lut.size) * lut.size * lut.size);
   // The table as four floats an entry (the fourth unused): each tap is one vector load, and
-  // the lerps run on r, g, b at once, lookup()'s operations per lane (the same results).
+  // the lerps run on r, g, b at once.
   typedef float Float4 __attribute__((vector_size(16)));
   std::vector<Float4> table(lut.table.size());
   for (std::size_t q = 0; q < table.size(); ++q) table[q] = Float4{lut.table[q][0], lut.table[q][1], lut.table[q][2], 0.0f};
@@ -125,11 +121,7 @@ void applyLut(cv::Mat& rgb, const ColorLut& lut) {
     cv::Vec3f* px = rgb.ptr<cv::Vec3f>(y);
     for (int x = 0; x < rgb.cols; ++x) {
       float t[3];
-      const Float4* p = table.data() + cellOf(px[x], n, scale, t);
-      auto lerp = [](Float4 a, Float4 b, float w) { return a + w * (b - a); };
-      const Float4 c00 = lerp(p[0], p[1], t[0]), c10 = lerp(p[gStep], p[gStep + 1], t[0]);
-      const Float4 c01 = lerp(p[bStep], p[bStep + 1], t[0]), c11 = lerp(p[bStep + gStep], p[bStep + gStep + 1], t[0]);
-      const Float4 o = lerp(lerp(c00, c10, t[1]), lerp(c01, c11, t[1]), t[2]);
+      const Float4 o = trilinear(table.data() + cellOf(px[x], n, scale, t), gStep, bStep, t);
       px[x] = cv::Vec3f(o[0], o[1], o[2]);
     }
   });
