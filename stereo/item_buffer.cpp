@@ -2,10 +2,11 @@
 // test is inherently serial, but most of a row lands in runs of consecutive bins (one
 // source pixel per output pixel, broken only at depth edges, rounding holes and overlaps).
 // One pass in source order keeps `top`, the highest bin written so far: every bin above it
-// is still empty. A vector loop takes groups of pixels that land on the bins right above
+// counts as empty. A vector loop takes groups of pixels that land on the bins right above
 // `top`, stores them as a block (items and links) and compares nothing else; a group that
-// falls back onto written bins, leaves a gap or goes out of the frame goes through the walk
-// lane by lane, testing depth only where a pixel falls on bins <= top. Links between
+// stops it places its leading lanes as a block (after a gap, up to a rounding hole or an
+// overlap), or its lanes that fall back onto written bins or out of the frame go through the
+// walk, which tests depth only where a pixel falls on bins <= top. Links between
 // consecutive source pixels placed side by side follow from the shift step alone; the
 // pairs at run ends and around depth-tested bins get the full test at the end.
 #include "stereo/item_buffer.h"
@@ -59,13 +60,16 @@ inline void placePixel(ItemBuffer& it, Walk& w, int i, float x, float s, int b, 
     w.prevOnTop = false;
     return;
   }
+  auto take = [&] {
+    it.key[q] = key;
+    it.newX[q] = x;
+    it.oldX[q] = float(i) + 0.5f;
+    it.shift[q] = s;
+    it.cls[q] = uint8_t(PixelClass::Source);
+  };
   if (b <= w.top) {
     if (key < it.key[q]) {
-      it.key[q] = key;
-      it.newX[q] = x;
-      it.oldX[q] = float(i) + 0.5f;
-      it.shift[q] = s;
-      it.cls[q] = uint8_t(PixelClass::Source);
+      take();
       it.touched.push_back(b - 1);
       it.touched.push_back(b);
     }
@@ -79,11 +83,7 @@ inline void placePixel(ItemBuffer& it, Walk& w, int i, float x, float s, int b, 
   } else {
     openGap(it, w, b);
   }
-  it.key[q] = key;
-  it.newX[q] = x;
-  it.oldX[q] = float(i) + 0.5f;
-  it.shift[q] = s;
-  it.cls[q] = uint8_t(PixelClass::Source);
+  take();
   w.top = b;
   w.prevOnTop = true;
 }
@@ -127,8 +127,8 @@ Bins binsOf(ItemBuffer& it) {
 
 // The vector loops (SSE2, and AVX2 where the CPU has it) share one shape: a tight loop over
 // the groups that continue the run on top (each lands on the n bins right above it, the
-// previous pixel on top: one compare per group), and, for the group that stops it, the walk
-// in general: a block after a gap, or lane by lane.
+// previous pixel on top: one compare per group), and, for the group that stops it, its
+// leading lanes as a block, or the lanes before the first one above top through the walk.
 
 #if S3D_HAVE_AVX2_PATHS
 // A group of eight pixels from i: landing positions, shifts, keys, bins (floor of the
