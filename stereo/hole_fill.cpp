@@ -104,20 +104,15 @@ void linkItems(ItemBuffer& it) {
 
 namespace {
 
-// Every pair j in [0, bins - 1) with link[j] == 0, ascending. Most pairs are linked: the
-// scan tests 16 links at once. Both walks below visit only these pairs, and neither
-// changes a link the other (or its own walk ahead) still reads.
-void listUnlinked(ItemBuffer& it) {
-  const int pairs = it.width + 1;
-  const float* link = it.link.data();
-  if (it.unlinked.size() < size_t(pairs)) it.unlinked.resize(size_t(pairs));
-  int32_t* const first = it.unlinked.data();
-  int32_t* out = first;
-  int j = 0;
+// Listing the pairs without a link: most pairs are linked, the scan tests 16 links at once.
+// Both walks below visit only these pairs, and neither changes a link the other (or its own
+// walk ahead) still reads.
+// The pairs of [j, end) without a link, appended at out; returns the new end of the list.
+int32_t* listUnlinkedIn(const float* link, int j, int end, int32_t* out) {
 #if defined(__SSE2__)
   // Links are 1.f or 0.f: as int32 they saturate to 0x7fff / 0 when packed to int16, and
   // to 0x7f / 0 as bytes; one byte compare with zero marks the unlinked ones.
-  for (; j + 16 <= pairs; j += 16) {
+  for (; j + 16 <= end; j += 16) {
     const __m128i l0 = _mm_castps_si128(_mm_loadu_ps(link + j));
     const __m128i l1 = _mm_castps_si128(_mm_loadu_ps(link + j + 4));
     const __m128i l2 = _mm_castps_si128(_mm_loadu_ps(link + j + 8));
@@ -127,8 +122,24 @@ void listUnlinked(ItemBuffer& it) {
     for (; m != 0; m &= m - 1) *out++ = j + std::countr_zero(m);
   }
 #endif
-  for (; j < pairs; ++j)
+  for (; j < end; ++j)
     if (link[j] == 0.f) *out++ = j;
+  return out;
+}
+
+// Every pair j in [0, bins - 1) with link[j] == 0, ascending, skipping the pairs of implied
+// chains (all linked, their links unwritten).
+void listUnlinked(ItemBuffer& it) {
+  const int pairs = it.width + 1;
+  if (it.unlinked.size() < size_t(pairs)) it.unlinked.resize(size_t(pairs));
+  int32_t* const first = it.unlinked.data();
+  int32_t* out = first;
+  int j = 0;
+  for (const ImpliedChain& c : it.implied) {
+    out = listUnlinkedIn(it.link.data(), j, c.first - 1, out);
+    j = c.last;
+  }
+  out = listUnlinkedIn(it.link.data(), j, pairs, out);
   it.unlinkedCount = size_t(out - first);
 }
 

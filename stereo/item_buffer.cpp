@@ -40,7 +40,49 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 struct Walk {
   int top = -1;
   bool prevOnTop = false;
+  // Not state: whether long chains are left implied, and what writing their bins takes (the
+  // source row's keys, the landing origin).
+  bool imply = false;
+  const float* key = nullptr;
+  float origin = 0.f;
 };
+
+// Bins [from, to] of chain c as the scatter writes them, and the links of their left pairs
+// (to's right pair is written already: a chain's last bin is never the last one written).
+void writeChainBins(ItemBuffer& it, const ImpliedChain& c, int from, int to, const float* key,
+                    float origin) {
+  for (int q = from; q <= to; ++q) {
+    const int p = c.src + (q - c.first);
+    const size_t j = size_t(q);
+    it.newX[j] = float(p) + origin + c.shift;  // exact up to the last addition, as in land8
+    it.oldX[j] = float(p) + 0.5f;
+    it.key[j] = key[p];
+    it.shift[j] = c.shift;
+    it.cls[j] = uint8_t(PixelClass::Source);
+    it.link[j - 1] = it.same[j - 1] = 1.f;
+  }
+}
+
+// The bins around b that a depth test there, its link tests and the hole pass and raster
+// around it read.
+constexpr int kTestReach = 4;
+
+// Before a pixel is depth-tested on bin b (<= top): writes the implied bins of every chain
+// that comes within kTestReach bins below b or kChainMargin above it, from b - kTestReach
+// (or its first bin) to its end, and shortens the chain to what is left before them: on
+// both sides of a chain the written bins stay a margin the hole pass and raster do not read
+// past (they read up to 3 bins right of an unchained pixel and 5 left of a chain's start).
+void writeImpliedNear(ItemBuffer& it, const Walk& w, int b) {
+  for (size_t r = it.implied.size(); r-- > 0;) {
+    ImpliedChain& c = it.implied[r];
+    if (c.last < b - kTestReach) break;
+    if (c.first > b + kChainMargin) continue;
+    const int from = std::max(c.first, b - kTestReach);
+    writeChainBins(it, c, from, c.last, w.key, w.origin);
+    c.last = from - 1;
+    if (c.last < c.first) it.implied.erase(it.implied.begin() + std::ptrdiff_t(r));
+  }
+}
 
 // Before an item lands on bin b > top: bins (top, b) become empty and the pairs with one of
 // them unlinked; the pair (b - 1, b) gets the full link test at the end.
@@ -68,6 +110,7 @@ inline void placePixel(ItemBuffer& it, Walk& w, int i, float x, float s, int b, 
     it.cls[q] = uint8_t(PixelClass::Source);
   };
   if (b <= w.top) {
+    if (!it.implied.empty() && it.implied.back().last >= b - kTestReach) writeImpliedNear(it, w, b);
     if (key < it.key[q]) {
       take();
       it.touched.push_back(b - 1);
@@ -125,6 +168,85 @@ Bins binsOf(ItemBuffer& it) {
           it.link.data(), it.same.data(), it.cls.data()};
 }
 
+// How many whole blocks of eight pixels from i (at most maxBlocks) have parallax d exactly
+// and (unless AllScattered) finite keys.
+#if S3D_HAVE_AVX2_PATHS
+template <bool AllScattered>
+S3D_TARGET_AVX2 inline __m256 chainLanes8(const float* dPx, const float* key, int j, __m256 dv) {
+  __m256 ok = _mm256_cmp_ps(_mm256_loadu_ps(dPx + j), dv, _CMP_EQ_OQ);
+  if constexpr (!AllScattered)
+    ok = _mm256_and_ps(ok, _mm256_cmp_ps(_mm256_loadu_ps(key + j), _mm256_set1_ps(kInf), _CMP_LT_OQ));
+  return ok;
+}
+
+template <bool AllScattered>
+S3D_TARGET_AVX2 int chainBlocksAvx2(const float* dPx, const float* key, int i, int maxBlocks, float d) {
+  const __m256 dv = _mm256_set1_ps(d);
+  auto fits = [&](int j) S3D_TARGET_AVX2 { return chainLanes8<AllScattered>(dPx, key, j, dv); };
+  int m = 0;
+  for (; m + 4 <= maxBlocks; m += 4, i += 32)  // chains are long: four blocks per test
+    if (_mm256_movemask_ps(_mm256_and_ps(_mm256_and_ps(fits(i), fits(i + 8)),
+                                         _mm256_and_ps(fits(i + 16), fits(i + 24)))) != 0xff)
+      break;
+  for (; m < maxBlocks; ++m, i += 8)
+    if (_mm256_movemask_ps(fits(i)) != 0xff) break;
+  return m;
+}
+#endif
+
+template <bool AllScattered>
+int chainBlocks(const float* dPx, const float* key, int i, int maxBlocks, float d) {
+#if S3D_HAVE_AVX2_PATHS
+  if (wideVectors()) return chainBlocksAvx2<AllScattered>(dPx, key, i, maxBlocks, d);
+#endif
+  int m = 0;
+  for (; m < maxBlocks; ++m, i += 8)
+    for (int q = 0; q < 8; ++q)
+      if (!(dPx[i + q] == d) || (!AllScattered && !(key[i + q] < kInf))) return m;
+  return m;
+}
+
+// With pixel i - 1 on `top`, after the vector loop wrote a group: if the eight bins up to top
+// are one chain (pairs top - 8 .. top - 1 `same`; marginKnown: the caller saw them), the whole
+// blocks of eight pixels that follow with pixel i - 1's parallax, if there are at least three,
+// as one implied chain, all but the last block. Returns the pixels it took: the caller's vector
+// loop writes the next block (it lands right above the new top), the chain's right margin;
+// the eight bins before it are its left one.
+template <bool AllScattered>
+int implyChain(ItemBuffer& it, const Walk& w, int top, const float* dPx, const float* key, int i,
+               int srcWidth, float k, int bins, bool marginKnown) {
+  constexpr int kMinBlocks = 3;
+  const int maxBlocks = std::min((srcWidth - i) / 8, (bins - 2 - top) / 8);
+  if (maxBlocks < kMinBlocks || top < kChainMargin) return 0;
+  if (!marginKnown)
+    for (int j = top - kChainMargin; j < top; ++j)
+      if (it.same[size_t(j)] == 0.f) return 0;
+  const float d = dPx[i - 1];
+  int m = chainBlocks<AllScattered>(dPx, key, i, maxBlocks, d);
+  if (m < kMinBlocks) return 0;
+  const float s = k * d;
+  // Pixel p lands at p + origin + s rounded once, and the exact sums of the chain share their
+  // fraction: as p grows by one its bin grows by one, or by two where the rounding (coarser as
+  // x grows, x > 0 here) starts to carry into the next integer, after which it stays one
+  // ahead. So the blocks whose last pixel lands where a chain would put it are a prefix: the
+  // chain ends before the first that does not (almost always none; else found by bisection).
+  auto onChain = [&](int blocks) {
+    return floorToInt(float(i + 8 * blocks - 1) + w.origin + s) + 1 == top + 8 * blocks;
+  };
+  if (!onChain(m)) {
+    int good = 0;  // onChain(good) holds (trivially for 0), onChain(m) does not
+    while (m - good > 1) {
+      const int mid = (good + m) / 2;
+      (onChain(mid) ? good : m) = mid;
+    }
+    m = good;
+    if (m < kMinBlocks) return 0;
+  }
+  const int n = 8 * m;
+  it.implied.push_back({top + 1, top + n - 8, i, s});
+  return n - 8;
+}
+
 // The vector loops (SSE2, and AVX2 where the CPU has it) share one shape: a tight loop over
 // the groups that continue the run on top (each lands on the n bins right above it, the
 // previous pixel on top: one compare per group), and, for the group that stops it, its
@@ -164,8 +286,8 @@ S3D_TARGET_AVX2 inline int fitting8(const Group8& g, __m256i expect) {
 
 // Group g of pixels i .. i + 7 into bins q .. q + 7, with the links of pairs (q - 1, q) ..
 // (q + 6, q + 7) from the shift steps.
-S3D_TARGET_AVX2 inline void place8(const Bins& b, const Group8& g, const float* dPx, int i,
-                                   float k, size_t q) {
+S3D_TARGET_AVX2 inline int place8(const Bins& b, const Group8& g, const float* dPx, int i,
+                                  float k, size_t q) {
   _mm256_storeu_ps(b.newX + q, g.x);
   _mm256_storeu_ps(b.oldX + q, _mm256_add_ps(_mm256_setr_ps(0.5f, 1.5f, 2.5f, 3.5f, 4.5f, 5.5f, 6.5f, 7.5f),
                                              _mm256_set1_ps(float(i))));
@@ -175,9 +297,32 @@ S3D_TARGET_AVX2 inline void place8(const Bins& b, const Group8& g, const float* 
   const __m256 absDS = _mm256_and_ps(dS, _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff)));
   _mm256_storeu_ps(b.link + q - 1, _mm256_and_ps(_mm256_cmp_ps(absDS, _mm256_set1_ps(kContinuousShiftPx), _CMP_LT_OS),
                                                  _mm256_set1_ps(1.f)));
-  _mm256_storeu_ps(b.same + q - 1, _mm256_and_ps(_mm256_cmp_ps(dS, _mm256_setzero_ps(), _CMP_EQ_OQ),
-                                                 _mm256_set1_ps(1.f)));
+  const __m256 same = _mm256_cmp_ps(dS, _mm256_setzero_ps(), _CMP_EQ_OQ);
+  _mm256_storeu_ps(b.same + q - 1, _mm256_and_ps(same, _mm256_set1_ps(1.f)));
   std::memset(b.cls + q, uint8_t(PixelClass::Source), 8);
+  return _mm256_movemask_ps(same);  // the pairs that are `same`, (q - 1, q) first
+}
+
+// A group that falls back onto the written bins b0 .. b0 + 7 (consecutive, all <= top, b0 >=
+// 1, keys finite): the depth test of all lanes at once when they all lose (nothing changes) or
+// all win (a block, its outer pairs tested at the end); false when the outcome is mixed: the
+// walk takes the group then.
+S3D_TARGET_AVX2 bool depthTest8(ItemBuffer& it, Walk& w, const Bins& b, const Group8& g,
+                                const float* dPx, int i, float k, int b0) {
+  if (!it.implied.empty() && it.implied.back().last >= b0 - kTestReach) {
+    writeImpliedNear(it, w, b0);
+    writeImpliedNear(it, w, b0 + 7);
+  }
+  const int wins = _mm256_movemask_ps(_mm256_cmp_ps(g.key, _mm256_loadu_ps(b.key + b0), _CMP_LT_OQ));
+  if (wins == 0xff) {
+    place8(b, g, dPx, i, k, size_t(b0));
+    it.touched.push_back(b0 - 1);
+    it.touched.push_back(b0 + 7);
+  } else if (wins != 0) {
+    return false;
+  }
+  w.prevOnTop = false;
+  return true;
 }
 
 // The SSE2 loop of scatterRow eight pixels at a time (simd.h), from pixel i >= 1; returns
@@ -195,7 +340,11 @@ S3D_TARGET_AVX2 int scatterAvx2(ItemBuffer& it, Walk& w, const float* dPx, const
       for (int n = 0; n < groups; ++n, i += 8, top += 8) {
         const Group8 g = land8(dPx, key, i, k, origin, hi);
         if (fitting8<AllScattered>(g, expect) != 0xff) break;
-        place8(b, g, dPx, i, k, size_t(top + 1));
+        if (place8(b, g, dPx, i, k, size_t(top + 1)) == 0xff && w.imply) {
+          const int taken = implyChain<AllScattered>(it, w, top + 8, dPx, key, i + 8, srcWidth, k, bins, true);
+          i += taken, top += taken, n += taken / 8;
+          expect = _mm256_add_epi32(expect, _mm256_set1_epi32(taken));
+        }
         expect = _mm256_add_epi32(expect, _mm256_set1_epi32(8));
       }
       w.top = top;
@@ -207,13 +356,16 @@ S3D_TARGET_AVX2 int scatterAvx2(ItemBuffer& it, Walk& w, const float* dPx, const
     // starts at that lane).
     const Group8 g = land8(dPx, key, i, k, origin, hi);
     const int b0 = _mm256_cvtsi256_si32(g.bin);
-    const int n = blockLanes(w, b0, unsigned(fitting8<AllScattered>(g, _mm256_add_epi32(_mm256_set1_epi32(b0), iota))), 8, bins);
+    const unsigned consecutive = unsigned(fitting8<AllScattered>(g, _mm256_add_epi32(_mm256_set1_epi32(b0), iota)));
+    const int n = blockLanes(w, b0, consecutive, 8, bins);
     if (n > 0) {
       if (!(b0 == w.top + 1 && w.prevOnTop)) openGap(it, w, b0);
       place8(b, g, dPx, i, k, size_t(b0));
       w.top = b0 + n - 1;
       w.prevOnTop = true;
       i += n;
+    } else if (consecutive == 0xff && b0 >= 1 && b0 + 7 <= w.top && depthTest8(it, w, b, g, dPx, i, k, b0)) {
+      i += 8;
     } else {
       alignas(32) float xs[8], ss[8];
       alignas(32) int32_t bs[8];
@@ -258,7 +410,7 @@ inline int fitting4(const Group4& g, __m128i expect) {
   return _mm_movemask_ps(ok);
 }
 
-inline void place4(const Bins& b, const Group4& g, const float* dPx, int i, float k, size_t q) {
+inline int place4(const Bins& b, const Group4& g, const float* dPx, int i, float k, size_t q) {
   _mm_storeu_ps(b.newX + q, g.x);
   _mm_storeu_ps(b.oldX + q, _mm_add_ps(_mm_setr_ps(0.5f, 1.5f, 2.5f, 3.5f), _mm_set1_ps(float(i))));
   _mm_storeu_ps(b.key + q, g.key);
@@ -266,8 +418,29 @@ inline void place4(const Bins& b, const Group4& g, const float* dPx, int i, floa
   const __m128 dS = _mm_sub_ps(g.s, _mm_mul_ps(_mm_set1_ps(k), _mm_loadu_ps(dPx + i - 1)));  // the same products
   const __m128 absDS = _mm_and_ps(dS, _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff)));
   _mm_storeu_ps(b.link + q - 1, _mm_and_ps(_mm_cmplt_ps(absDS, _mm_set1_ps(kContinuousShiftPx)), _mm_set1_ps(1.f)));
-  _mm_storeu_ps(b.same + q - 1, _mm_and_ps(_mm_cmpeq_ps(dS, _mm_setzero_ps()), _mm_set1_ps(1.f)));
+  const __m128 same = _mm_cmpeq_ps(dS, _mm_setzero_ps());
+  _mm_storeu_ps(b.same + q - 1, _mm_and_ps(same, _mm_set1_ps(1.f)));
   std::memset(b.cls + q, uint8_t(PixelClass::Source), 4);
+  return _mm_movemask_ps(same);  // the pairs that are `same`, (q - 1, q) first
+}
+
+// The AVX2 depthTest8 for four lanes.
+inline bool depthTest4(ItemBuffer& it, Walk& w, const Bins& b, const Group4& g, const float* dPx,
+                       int i, float k, int b0) {
+  if (!it.implied.empty() && it.implied.back().last >= b0 - kTestReach) {
+    writeImpliedNear(it, w, b0);
+    writeImpliedNear(it, w, b0 + 3);
+  }
+  const int wins = _mm_movemask_ps(_mm_cmplt_ps(g.key, _mm_loadu_ps(b.key + b0)));
+  if (wins == 0xf) {
+    place4(b, g, dPx, i, k, size_t(b0));
+    it.touched.push_back(b0 - 1);
+    it.touched.push_back(b0 + 3);
+  } else if (wins != 0) {
+    return false;
+  }
+  w.prevOnTop = false;
+  return true;
 }
 
 template <bool AllScattered>
@@ -283,7 +456,11 @@ int scatterSse2(ItemBuffer& it, Walk& w, const float* dPx, const float* key, int
       for (int n = 0; n < groups; ++n, i += 4, top += 4) {
         const Group4 g = land4(dPx, key, i, k, origin, hi);
         if (fitting4<AllScattered>(g, expect) != 0xf) break;
-        place4(b, g, dPx, i, k, size_t(top + 1));
+        if (place4(b, g, dPx, i, k, size_t(top + 1)) == 0xf && w.imply) {
+          const int taken = implyChain<AllScattered>(it, w, top + 4, dPx, key, i + 4, srcWidth, k, bins, false);
+          i += taken, top += taken, n += taken / 4;
+          expect = _mm_add_epi32(expect, _mm_set1_epi32(taken));
+        }
         expect = _mm_add_epi32(expect, _mm_set1_epi32(4));
       }
       w.top = top;
@@ -292,13 +469,16 @@ int scatterSse2(ItemBuffer& it, Walk& w, const float* dPx, const float* key, int
     // The group that stopped it, as in the AVX2 loop.
     const Group4 g = land4(dPx, key, i, k, origin, hi);
     const int b0 = _mm_cvtsi128_si32(g.bin);
-    const int n = blockLanes(w, b0, unsigned(fitting4<AllScattered>(g, _mm_add_epi32(_mm_set1_epi32(b0), iota))), 4, bins);
+    const unsigned consecutive = unsigned(fitting4<AllScattered>(g, _mm_add_epi32(_mm_set1_epi32(b0), iota)));
+    const int n = blockLanes(w, b0, consecutive, 4, bins);
     if (n > 0) {
       if (!(b0 == w.top + 1 && w.prevOnTop)) openGap(it, w, b0);
       place4(b, g, dPx, i, k, size_t(b0));
       w.top = b0 + n - 1;
       w.prevOnTop = true;
       i += n;
+    } else if (consecutive == 0xf && b0 >= 1 && b0 + 3 <= w.top && depthTest4(it, w, b, g, dPx, i, k, b0)) {
+      i += 4;
     } else {
       alignas(16) float xs[4], ss[4];
       alignas(16) int32_t bs[4];
@@ -336,6 +516,7 @@ void scatterRow(ItemBuffer& it, Walk& w, const float* dPx, const float* key, int
 void sizeItems(ItemBuffer& items, int outWidth) {
   const size_t bins = size_t(outWidth) + 2;
   items.width = outWidth;
+  items.implied.clear();
   items.newX.resize(bins + kRasterPadding);
   items.oldX.resize(bins + kRasterPadding);
   items.shift.resize(bins);
@@ -354,14 +535,18 @@ void clearItems(ItemBuffer& items, int outWidth) {
 }
 
 void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int srcWidth,
-                  int marginPx, float k, bool keysFinite) {
+                  int marginPx, float k, bool keysFinite, bool implyChains) {
   const int bins = items.width + 2;
   const float hi = float(items.width) + 2.f;
   const float origin = 0.5f - float(marginPx);
   sizeItems(items, items.width);  // every bin gets an item or +inf below
   assert(!keysFinite || std::all_of(key, key + srcWidth, [](float v) { return v < kInf; }));
   items.touched.clear();
+  items.implied.clear();
   Walk w;
+  w.imply = implyChains;
+  w.key = key;
+  w.origin = origin;
   if (keysFinite)
     scatterRow<true>(items, w, dPx, key, srcWidth, k, origin, hi, bins);
   else
@@ -374,6 +559,16 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
   // The full test where a pair's items may not be consecutive pixels placed in a row.
   for (const int j : items.touched)
     if (j >= 0 && j + 1 < bins) linkPair(items, j);
+}
+
+}  // namespace s3d
+
+namespace s3d {
+
+void writeImpliedChains(ItemBuffer& items, const float* key, int marginPx) {
+  for (const ImpliedChain& c : items.implied)
+    writeChainBins(items, c, c.first, c.last, key, 0.5f - float(marginPx));
+  items.implied.clear();
 }
 
 }  // namespace s3d

@@ -30,6 +30,19 @@ inline constexpr int kLinkPadding = 16;
 // of four pixels past the end of a range and discards the extra ones.
 inline constexpr int kRasterPadding = 4;
 
+// Bins [first, last] that the scatter did not write (scatterItems with implyChains): they
+// hold source pixels src .. src + last - first, consecutive, with one shift, landing at
+// float(src + j) + origin + shift (origin = 0.5 - marginPx), keys from the source row; every
+// pair with a bin among them (first - 1 .. last - 1) is linked and `same`. At least
+// kChainMargin bins of the same chain on both sides are written, so that the hole pass and
+// the raster, which skip the implied pairs, never read an implied bin.
+struct ImpliedChain {
+  int first = 0, last = -1;
+  int src = 0;
+  float shift = 0.f;
+};
+inline constexpr int kChainMargin = 8;
+
 struct ItemBuffer {
   int width = 0;  // output width W; the buffer has W + 2 bins
   std::vector<float> newX, oldX, key, shift;  // newX, oldX, key: kRasterPadding more
@@ -42,6 +55,8 @@ struct ItemBuffer {
   // old x is the new x minus one constant, so the raster samples it with one weight.
   std::vector<float> same;
   std::vector<int32_t> touched;   // pairs whose links the scatter has to test in full
+  // Long chains the scatter left implied (ImpliedChain), ascending and disjoint.
+  std::vector<ImpliedChain> implied;
   // Hole pass scratch: the pairs without a link, ascending, in the first unlinkedCount
   // entries (the vector keeps the size of a row's pairs: no push_back per entry).
   std::vector<int32_t> unlinked;
@@ -71,7 +86,14 @@ void clearItems(ItemBuffer& items, int outWidth);
 // and around the bins the depth test decided get the full test.
 // keysFinite: the caller promises that no key is +inf (keysAlwaysFinite of the depth kind);
 // the same result, without the per-pixel never-scattered test.
+// implyChains: long chains of one shift go to items.implied instead of their bins (only for
+// consumers that skip them: resolveScatteredHoles and rasterSampleRow); without it every bin
+// is written and items.implied is empty.
 void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int srcWidth,
-                  int marginPx, float k, bool keysFinite = false);
+                  int marginPx, float k, bool keysFinite = false, bool implyChains = false);
+
+// Writes the implied bins of every chain in items.implied, as the scatter would have, and
+// empties the list. key: the source row's keys given to scatterItems; marginPx as given there.
+void writeImpliedChains(ItemBuffer& items, const float* key, int marginPx);
 
 }  // namespace s3d

@@ -175,16 +175,23 @@ int positionsRange(float* srcX, const ItemBuffer& it, int x0, int x1) {
   return empties;
 }
 
-// cls (and with diagnostics shift) of the whole row.
+// cls (and with diagnostics shift) of the whole row. Pixels that read an implied bin are
+// Source with the chain's shift (what its bins would give: linked items of one shift).
 void classesAndShift(RasterRow& out, const ItemBuffer& it, bool diagnostics) {
   const int w = it.width;
   if (diagnostics || out.hasEmpty) {
     out.cls.resize(size_t(w));
     for (int x = 0; x < w; ++x) out.cls[size_t(x)] = uint8_t(binClass(it, x + 1));
+    for (const ImpliedChain& c : it.implied)  // pixel x is bin x + 1
+      std::fill(out.cls.begin() + (c.first - 1), out.cls.begin() + c.last, uint8_t(PixelClass::Source));
   }
   if (diagnostics) {
     out.shift.resize(size_t(w));
     rasterShift(out.shift.data(), it);
+    // Pixel x reads bins x .. x + 2; the interpolation across a link of one shift s gives
+    // s + 0 (+0 for s = -0).
+    for (const ImpliedChain& c : it.implied)
+      std::fill(out.shift.begin() + (c.first - 2), out.shift.begin() + (c.last + 1), c.shift + 0.f);
   }
 }
 
@@ -226,6 +233,20 @@ inline int firstOne(const float* v, int j, int limit) {
   return std::min(j, limit);
 #endif
 }
+// The first index in [j, limit) where v is 0, else limit; v readable up to limit + 3.
+inline int firstZeroBelow(const float* v, int j, int limit) {
+#if defined(__SSE2__)
+  const __m128 zero = _mm_setzero_ps();
+  for (; j < limit; j += 4) {
+    const int m = _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(v + j), zero));
+    if (m != 0) return std::min(limit, j + __builtin_ctz(unsigned(m)));
+  }
+  return limit;
+#else
+  while (j < limit && v[j] != 0.f) ++j;
+  return std::min(j, limit);
+#endif
+}
 inline int firstZero(const float* v, int j) {
 #if defined(__SSE2__)
   // Chains are long: 16 flags per test (as int32 they saturate to 0x7fff / 0 when packed to
@@ -247,6 +268,21 @@ inline int firstZero(const float* v, int j) {
   while (v[j] != 0.f) ++j;
   return j;
 #endif
+}
+
+// The first index >= j where `same` is 0, reading it only outside the pairs of implied
+// chains (all 1, unwritten) from *chain on (advanced past the chains it passes).
+inline int chainEnd(const float* same, int j, const ImpliedChain*& chain, const ImpliedChain* chainsEnd) {
+  for (;; ++chain) {
+    while (chain != chainsEnd && chain->last <= j) ++chain;  // its pairs end at last - 1
+    if (chain == chainsEnd) return firstZero(same, j);
+    const int firstPair = chain->first - 1;
+    if (j < firstPair) {
+      const int z = firstZeroBelow(same, j, firstPair);
+      if (z < firstPair) return z;
+    }
+    j = chain->last;
+  }
 }
 
 // Spans shorter than this go the general way: the switch costs more than it saves.
@@ -285,10 +321,11 @@ void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuff
   const float* shift = it.shift.data() + 1;
   const int lo = filter == Filter::Cubic ? -1 : 0, hi = filter == Filter::Cubic ? 2 : 1;
   int pending = 0;  // pixels [pending, x) still need the general way
+  const ImpliedChain* chain = it.implied.data();
   for (int x = 0; x < w;) {
-    const int a = firstOne(same, x, w);
+    const int a = firstOne(same, x, w);  // never inside an implied chain: its margins are chains
     if (a >= w) break;
-    const int b = firstZero(same, a + 1);  // same[a .. b-1] = 1: pixels [a, b - 1) chained
+    const int b = chainEnd(same, a + 1, chain, it.implied.data() + it.implied.size());  // same[a .. b-1] = 1: pixels [a, b - 1) chained
     int x0 = a, x1 = std::min(b - 1, w);
     x = b;
     if (x1 - x0 < kMinSpan) continue;

@@ -175,8 +175,9 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
           sampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), color.ptr<float>(y),
                     depthRow, ch, srcW, s.raster, settings.filter, stream);
         } else {
-          sizeItems(s.items, outWidth);  // no clearItems: the scatter writes every bin
-          scatterItems(s.items, s.dPx.data(), s.key.data(), srcW, margin, k, keysAlwaysFinite(enc.kind));
+          sizeItems(s.items, outWidth);  // no clearItems: the scatter writes every bin it does not imply
+          scatterItems(s.items, s.dPx.data(), s.key.data(), srcW, margin, k, keysAlwaysFinite(enc.kind),
+                       /*implyChains=*/true);
           clock.lap(ls, kScatter);
           resolveScatteredHoles(s.items, settings.fill);  // the scatter wrote the links
           clock.lap(ls, kFill);
