@@ -40,13 +40,20 @@ inline void setLink(ItemBuffer& it, int j) { it.link[j] = 1.f; }
 void fillFrom(ItemBuffer& it, int first, int last, int from, HoleFill fill, PixelClass c) {
   if (fill == HoleFill::None) return;  // bins stay Empty: marked for diagnostics
   const float n = it.newX[from], o = it.oldX[from];
-  for (int j = first; j <= last; ++j) {
-    const float src = fill == HoleFill::Mirror ? o + (n - binCenter(j)) : o;
-    setItem(it, j, src, it.key[from], it.shift[from], c);
-  }
+  // setItem for each bin, array by array (loops over one array each vectorize).
+  float* newX = it.newX.data();
+  float* oldX = it.oldX.data();
+  for (int j = first; j <= last; ++j) newX[j] = binCenter(j);
+  if (fill == HoleFill::Mirror)
+    for (int j = first; j <= last; ++j) oldX[j] = o + (n - binCenter(j));
+  else
+    std::fill(oldX + first, oldX + last + 1, o);
+  std::fill(it.key.begin() + first, it.key.begin() + last + 1, it.key[from]);
+  std::fill(it.shift.begin() + first, it.shift.begin() + last + 1, it.shift[from]);
+  std::fill(it.cls.begin() + first, it.cls.begin() + last + 1, uint8_t(c));
   // The run is one surface with `from`: link it internally and to its source item.
   const int lo = from < first ? from : first, hi = from < first ? last : from;
-  for (int j = lo; j < hi; ++j) setLink(it, j);
+  std::fill(it.link.begin() + lo, it.link.begin() + hi, 1.f);
 }
 
 void fillRounding(ItemBuffer& it, int a, int b) {

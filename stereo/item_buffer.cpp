@@ -194,27 +194,40 @@ S3D_TARGET_AVX2 int chainBlocksAvx2(const float* dPx, const float* key, int i, i
 }
 #endif
 
+// wide: the AVX2 loop's caller (simd.h).
 template <bool AllScattered>
-int chainBlocks(const float* dPx, const float* key, int i, int maxBlocks, float d) {
+int chainBlocks(const float* dPx, const float* key, int i, int maxBlocks, float d, bool wide) {
 #if S3D_HAVE_AVX2_PATHS
-  if (wideVectors()) return chainBlocksAvx2<AllScattered>(dPx, key, i, maxBlocks, d);
+  if (wide) return chainBlocksAvx2<AllScattered>(dPx, key, i, maxBlocks, d);
 #endif
+  (void)wide;
   int m = 0;
+#if defined(__SSE2__)
+  const __m128 dv = _mm_set1_ps(d), inf = _mm_set1_ps(kInf);
+  for (; m < maxBlocks; ++m, i += 8) {
+    __m128 ok = _mm_and_ps(_mm_cmpeq_ps(_mm_loadu_ps(dPx + i), dv), _mm_cmpeq_ps(_mm_loadu_ps(dPx + i + 4), dv));
+    if constexpr (!AllScattered)
+      ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmplt_ps(_mm_loadu_ps(key + i), inf), _mm_cmplt_ps(_mm_loadu_ps(key + i + 4), inf)));
+    if (_mm_movemask_ps(ok) != 0xf) break;
+  }
+#else
   for (; m < maxBlocks; ++m, i += 8)
     for (int q = 0; q < 8; ++q)
       if (!(dPx[i + q] == d) || (!AllScattered && !(key[i + q] < kInf))) return m;
+#endif
   return m;
 }
 
-// With pixel i - 1 on `top`, after the vector loop wrote a group: if the eight bins up to top
-// are one chain (pairs top - 8 .. top - 1 `same`; marginKnown: the caller saw them), the whole
+// With pixel i - 1 on `top`, after the vector loop wrote a group (wide: the AVX2 loop): if the
+// eight bins up to top are one chain (pairs top - 8 .. top - 1 `same`; marginKnown: the caller
+// saw them), the whole
 // blocks of eight pixels that follow with pixel i - 1's parallax, if there are at least three,
 // as one implied chain, all but the last block. Returns the pixels it took: the caller's vector
 // loop writes the next block (it lands right above the new top), the chain's right margin;
 // the eight bins before it are its left one.
 template <bool AllScattered>
 int implyChain(ItemBuffer& it, const Walk& w, int top, const float* dPx, const float* key, int i,
-               int srcWidth, float k, int bins, bool marginKnown) {
+               int srcWidth, float k, int bins, bool marginKnown, bool wide) {
   constexpr int kMinBlocks = 3;
   const int maxBlocks = std::min((srcWidth - i) / 8, (bins - 2 - top) / 8);
   if (maxBlocks < kMinBlocks || top < kChainMargin) return 0;
@@ -222,7 +235,7 @@ int implyChain(ItemBuffer& it, const Walk& w, int top, const float* dPx, const f
     for (int j = top - kChainMargin; j < top; ++j)
       if (it.same[size_t(j)] == 0.f) return 0;
   const float d = dPx[i - 1];
-  int m = chainBlocks<AllScattered>(dPx, key, i, maxBlocks, d);
+  int m = chainBlocks<AllScattered>(dPx, key, i, maxBlocks, d, wide);
   if (m < kMinBlocks) return 0;
   const float s = k * d;
   // Pixel p lands at p + origin + s rounded once, and the exact sums of the chain share their
@@ -337,13 +350,17 @@ S3D_TARGET_AVX2 int scatterAvx2(ItemBuffer& it, Walk& w, const float* dPx, const
       int top = w.top;
       const int groups = std::min((srcWidth - i) / 8, (bins - 1 - top) / 8);
       __m256i expect = _mm256_add_epi32(_mm256_set1_epi32(top + 1), iota);
+      bool chainMargin = false;  // this group is the right margin of a chain just implied
       for (int n = 0; n < groups; ++n, i += 8, top += 8) {
         const Group8 g = land8(dPx, key, i, k, origin, hi);
         if (fitting8<AllScattered>(g, expect) != 0xff) break;
-        if (place8(b, g, dPx, i, k, size_t(top + 1)) == 0xff && w.imply) {
-          const int taken = implyChain<AllScattered>(it, w, top + 8, dPx, key, i + 8, srcWidth, k, bins, true);
+        if (place8(b, g, dPx, i, k, size_t(top + 1)) == 0xff && w.imply && !chainMargin) {
+          const int taken = implyChain<AllScattered>(it, w, top + 8, dPx, key, i + 8, srcWidth, k, bins, true, true);
           i += taken, top += taken, n += taken / 8;
           expect = _mm256_add_epi32(expect, _mm256_set1_epi32(taken));
+          chainMargin = taken > 0;  // the chain's parallax ends after the next group
+        } else {
+          chainMargin = false;
         }
         expect = _mm256_add_epi32(expect, _mm256_set1_epi32(8));
       }
@@ -457,7 +474,7 @@ int scatterSse2(ItemBuffer& it, Walk& w, const float* dPx, const float* key, int
         const Group4 g = land4(dPx, key, i, k, origin, hi);
         if (fitting4<AllScattered>(g, expect) != 0xf) break;
         if (place4(b, g, dPx, i, k, size_t(top + 1)) == 0xf && w.imply) {
-          const int taken = implyChain<AllScattered>(it, w, top + 4, dPx, key, i + 4, srcWidth, k, bins, false);
+          const int taken = implyChain<AllScattered>(it, w, top + 4, dPx, key, i + 4, srcWidth, k, bins, false, false);
           i += taken, top += taken, n += taken / 4;
           expect = _mm_add_epi32(expect, _mm_set1_epi32(taken));
         }
