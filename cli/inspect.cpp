@@ -37,7 +37,12 @@ void writeDisplayPng(const std::string& path, const cv::Mat& rgb8, int frame) {
 
 void printSummary(const ConvertedFrame& f, double totalMs) {
   const ReprojectStats& s = f.stats;
-  std::printf("%s (frame %d)\n", f.colorFile.c_str(), f.frame);
+  // The frame number only where the input has frames (a sequence or a video): a single
+  // file's frame index is always 0, which reads oddly next to a name like center.0024.exr.
+  if (f.sequence)
+    std::printf("%s (frame %d)\n", f.colorFile.c_str(), f.frame);
+  else
+    std::printf("%s\n", f.colorFile.c_str());
   std::printf("size: %dx%d (source %dx%d, overscan %d px)\n", f.rig.outWidth, f.input.color.rows,
               f.input.color.cols, f.input.color.rows, f.rig.overscanPx);
   std::printf("parallax: min %.2f px, max %.2f px;", s.parallaxMin, s.parallaxMax);

@@ -28,6 +28,23 @@ TEST_F(Inspect, WritesEyesDiagnosticsContactSheetAndSummary) {
     EXPECT_NE(r.out.find(part), std::string::npos) << part << " in: " << r.out;
 }
 
+// The summary names the frame number only where the input has frame numbers: a single file
+// named like a frame of a sequence is not "frame 0".
+TEST_F(Inspect, SummaryNamesTheFrameOfASequenceOnly) {
+  writeExrFrame(dir_ / "shot.0024.exr", makeFrame(32, 16, 10, 5));
+  const RunResult single = runS3d("inspect --color " + q(dir_ / "shot.0024.exr") + kRigFlags + " -o " +
+                                  q(dir_ / "single"));
+  ASSERT_EQ(single.exitCode, 0) << single.err;
+  const std::string firstLine = single.out.substr(0, single.out.find('\n'));
+  EXPECT_NE(firstLine.find("shot.0024.exr"), std::string::npos) << firstLine;
+  EXPECT_EQ(firstLine.find("(frame"), std::string::npos) << firstLine;
+  const RunResult sequence = runS3d("inspect --color " + q(dir_ / "shot.####.exr") + " --frames 24" +
+                                    kRigFlags + " -o " + q(dir_ / "sequence"));
+  ASSERT_EQ(sequence.exitCode, 0) << sequence.err;
+  EXPECT_NE(sequence.out.substr(0, sequence.out.find('\n')).find("shot.0024.exr (frame 24)"),
+            std::string::npos) << sequence.out;
+}
+
 TEST_F(Inspect, BadInputFailsWithoutOutputs) {
   const RunResult r = runS3d("inspect --color " + q(dir_ / "missing.exr") + kRigFlags + " -o " +
                              q(dir_ / "inspect"));
