@@ -143,22 +143,6 @@ inline void streamFloat(float* p, float v) {
 #endif
 }
 
-// n floats from src to dst, with streaming stores when `stream` (any alignment: single
-// floats up to a 16-byte boundary), else memcpy.
-inline void copyFloats(float* dst, const float* src, size_t n, bool stream) {
-#if defined(__SSE2__)
-  if (stream) {
-    size_t q = 0;
-    for (; q < n && reinterpret_cast<uintptr_t>(dst + q) % 16 != 0; ++q) streamFloat(dst + q, src[q]);
-    for (; q + 4 <= n; q += 4) _mm_stream_ps(dst + q, _mm_loadu_ps(src + q));
-    for (; q < n; ++q) streamFloat(dst + q, src[q]);
-    return;
-  }
-#endif
-  (void)stream;
-  std::memcpy(dst, src, n * sizeof(float));
-}
-
 // The hot case (RGBA float, linear filter): color and the eye's depth of pixels [x0, x1)
 // in one loop; `stream` needs a 16-byte aligned dst.
 void sampleLinear4(float* dst, const float* src, float* depthDst, const float* depthSrc,
@@ -297,7 +281,7 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
 #if S3D_HAVE_AVX2_PATHS
     if (wideVectors()) {  // stream implies a 16-byte aligned dst (sample.h), as the wide loop needs
       spanLinear4Avx2(d, a, n, t, stream);
-      copyFloats(depthDst + x0, depthSrc + x0 + nearestBase, n, stream);
+      std::memcpy(depthDst + x0, depthSrc + x0 + nearestBase, n * sizeof(float));
       return;
     }
 #endif
@@ -325,7 +309,7 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
         for (size_t u = 0; u < 8; ++u) pixel(q + u);
       }
       for (; q < n; ++q) pixel(q);
-      copyFloats(depthDst + x0, depthSrc + x0 + nearestBase, n, stream);
+      std::memcpy(depthDst + x0, depthSrc + x0 + nearestBase, n * sizeof(float));
     };
     if (reinterpret_cast<uintptr_t>(a) % 16 == 0 && reinterpret_cast<uintptr_t>(d) % 16 == 0) {
       if (stream)
@@ -375,7 +359,7 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
       }
     }
   }
-  copyFloats(depthDst + x0, depthSrc + x0 + nearestBase, n, stream);
+  std::memcpy(depthDst + x0, depthSrc + x0 + nearestBase, n * sizeof(float));
 }
 
 void sampleRow(float* dst, float* depthDst, const float* src, const float* depthSrc, int channels,
