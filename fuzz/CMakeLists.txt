@@ -9,7 +9,7 @@ endif()
 target_compile_options(s3d_stereo PRIVATE -fsanitize=fuzzer-no-link)
 target_compile_options(s3d_render PRIVATE -fsanitize=fuzzer-no-link)
 
-foreach(name clip_parser depth_decode reproject)
+foreach(name clip_parser depth_decode reproject reproject_runs)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE s3d_stereo s3d_render)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)

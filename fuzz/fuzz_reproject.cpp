@@ -1,14 +1,7 @@
 // The reprojector on small random frames: size, overscan, channels, eyes, rig, depth kind and
 // every fill / filter / clamp / band setting from the input; depths and colours too (colours
-// finite, |c| <= 1e30). Checks: output sizes and types, finite colour, no NaN depth, classes
-// in range, colour within the source row's range (a cubic overshoot allowed), empty pixels
-// black, stats that add up, and the same bytes for another band height.
-#include <cstdio>
-#include <cstdlib>
-#include <vector>
-
-#include "fuzz/fuzz_input.h"
-#include "stereo/reproject.h"
+// finite, |c| <= 1e30), pixel by pixel. Checks: fuzz/reproject_checks.h.
+#include "fuzz/reproject_checks.h"
 
 using namespace s3d;
 
@@ -19,13 +12,6 @@ float colorSample(fuzz::Input& in) {
   const uint8_t s = in.byte();
   if (s < std::size(kColors)) return kColors[s];
   return float(s - 128) / 16.f;
-}
-
-bool sameBytes(const cv::Mat& a, const cv::Mat& b) {
-  if (a.size() != b.size() || a.type() != b.type()) return false;
-  for (int y = 0; y < a.rows; ++y)
-    if (std::memcmp(a.ptr(y), b.ptr(y), a.cols * a.elemSize()) != 0) return false;
-  return true;
 }
 
 }  // namespace
@@ -40,80 +26,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const int outW = srcW - 2 * margin;
   const int h = 1 + in.byte() % 4;
   const int ch = 1 + in.byte() % 4;
-  ReprojectSettings s;
-  s.fill = HoleFill(in.byte() % 3);
-  s.filter = Filter(in.byte() % 3);
-  s.bandRows = 1 + in.byte() % 4;
-  const uint8_t outputs = in.byte();
-  s.diagnostics = outputs & 1;
-  const bool wantStats = outputs & 2;
-  std::vector<EyeView> eyes;
-  switch (in.byte() % 4) {
-    case 0: eyes = {{"left", -0.5}, {"right", 0.5}}; break;  // from the center
-    case 1: eyes = {{"left", 0.0}, {"right", 1.0}}; break;   // from the left eye
-    case 2: eyes = {{"eye", double(int(in.byte()) - 128) / 32.0}}; break;
-    default: eyes = {{"a", double(int(in.byte()) - 128) / 32.0}, {"b", double(int(in.byte()) - 128) / 32.0}};
-  }
+  bool wantStats = false;
+  const ReprojectSettings s = fuzz::settingsFrom(in, wantStats);
+  const std::vector<EyeView> eyes = fuzz::eyesFrom(in);
   cv::Mat color(h, srcW, CV_32FC(ch)), depth(h, srcW, CV_32FC1);
   for (int y = 0; y < h; ++y) {
     float* c = color.ptr<float>(y);
     for (int i = 0; i < srcW * ch; ++i) c[i] = colorSample(in);
     for (int x = 0; x < srcW; ++x) depth.at<float>(y, x) = in.sample();
   }
-
-  ReprojectStats stats;
-  const std::vector<EyeResult> out =
-      reproject(color, depth, *enc, *rig, eyes, outW, s, wantStats ? &stats : nullptr);
-  S3D_FUZZ_CHECK(out.size() == eyes.size(), "%zu results for %zu eyes", out.size(), eyes.size());
-  for (size_t e = 0; e < eyes.size(); ++e) {
-    const EyeResult& r = out[e];
-    S3D_FUZZ_CHECK(r.color.rows == h && r.color.cols == outW && r.color.type() == CV_32FC(ch),
-                   "eye %zu colour %dx%d type %d", e, r.color.cols, r.color.rows, r.color.type());
-    S3D_FUZZ_CHECK(r.depth.rows == h && r.depth.cols == outW && r.depth.type() == CV_32FC1, "eye %zu depth size", e);
-    S3D_FUZZ_CHECK(cv::checkRange(r.color), "eye %zu (k=%g) colour not finite", e, eyes[e].k);
-    S3D_FUZZ_CHECK(cv::countNonZero(r.depth != r.depth) == 0, "eye %zu depth NaN", e);
-    if (s.diagnostics) {
-      for (const cv::Mat* m : {&r.pixelClass, &r.parallaxPx, &r.flags})
-        S3D_FUZZ_CHECK(m->rows == h && m->cols == outW, "eye %zu diagnostics size", e);
-      S3D_FUZZ_CHECK(cv::countNonZero(r.pixelClass >= kPixelClassCount) == 0, "eye %zu class out of range", e);
-      S3D_FUZZ_CHECK(cv::checkRange(r.parallaxPx), "eye %zu parallax diagnostic not finite", e);
-    }
-    for (int y = 0; y < h; ++y) {
-      for (int c = 0; c < ch; ++c) {
-        float lo = 0.f, hi = 0.f;  // empty pixels are 0
-        for (int x = 0; x < srcW; ++x) {
-          lo = std::min(lo, color.ptr<float>(y)[x * ch + c]);
-          hi = std::max(hi, color.ptr<float>(y)[x * ch + c]);
-        }
-        // Catmull-Rom overshoots a step by at most 1/8 of it; nearest and linear never.
-        const float over = (s.filter == Filter::Cubic ? 0.125f : 0.f) * (hi - lo) + 1e-5f * (hi - lo);
-        for (int x = 0; x < outW; ++x) {
-          const float v = r.color.ptr<float>(y)[x * ch + c];
-          S3D_FUZZ_CHECK(v >= lo - over && v <= hi + over, "eye %zu (%d,%d) c%d: %g outside [%g, %g]", e, x, y, c,
-                         v, lo, hi);
-          if (s.diagnostics && r.pixelClass.at<uint8_t>(y, x) == uint8_t(PixelClass::Empty))
-            S3D_FUZZ_CHECK(v == 0.f, "eye %zu (%d,%d) empty pixel %g", e, x, y, v);
-        }
-      }
-    }
-  }
-  if (wantStats) {
-    S3D_FUZZ_CHECK(stats.sourcePixels == int64_t(srcW) * h, "source pixels %lld", (long long)stats.sourcePixels);
-    for (const EyeStats& es : stats.eyes) {
-      int64_t sum = 0;
-      for (int64_t c : es.classCounts) sum += c;
-      S3D_FUZZ_CHECK(sum == int64_t(outW) * h, "eye %s classes add to %lld", es.name.c_str(), (long long)sum);
-    }
-    S3D_FUZZ_CHECK(std::isfinite(stats.parallaxMin) && std::isfinite(stats.parallaxMax) &&
-                       stats.parallaxMin <= stats.parallaxMax,
-                   "parallax range %g..%g", stats.parallaxMin, stats.parallaxMax);
-  }
-  // Deterministic for any band height (reproject.h).
-  ReprojectSettings other = s;
-  other.bandRows = s.bandRows == 1 ? 3 : 1;
-  const std::vector<EyeResult> again = reproject(color, depth, *enc, *rig, eyes, outW, other);
-  for (size_t e = 0; e < eyes.size(); ++e)
-    S3D_FUZZ_CHECK(sameBytes(out[e].color, again[e].color) && sameBytes(out[e].depth, again[e].depth),
-                   "eye %zu differs with %d-row bands", e, other.bandRows);
-  return 0;
+  return fuzz::checkReprojection(color, depth, *enc, *rig, eyes, outW, s, wantStats);
 }

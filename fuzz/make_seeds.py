@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the binary seed corpora of fuzz/ (depth_decode, reproject) in the byte layout that
+"""Writes the binary seed corpora of fuzz/ (depth_decode, reproject, reproject_runs) in the byte layout that
 fuzz/fuzz_input.h reads, and copies clips/*.json into corpus/clip_parser. Deterministic; rerun
 after changing that layout. Files the fuzzers added (crash regressions) are left alone."""
 import math
@@ -107,6 +107,34 @@ def reproject_seeds():
                    b"\x03" + bytes([128 - 16, 128 + 48]), noise, rng)
 
 
+def reproject_runs_seed(name, enc, rg, w, margin, h, ch, fill, filt, bands, outputs, eyes, runs):
+    """runs(y): (length, depth) pairs covering the row's w pixels."""
+    b = enc + rg + bytes([w - 33, margin, h, ch, fill, filt, bands, outputs]) + eyes
+    for y in range(h):
+        b += bytes([y + 1])  # colour seed
+        for length, z in runs(y):
+            b += bytes([length - 1]) + sample(z)
+    write("reproject_runs", name, b)
+
+
+def reproject_runs_seeds():
+    center, left = b"\x00", b"\x01"
+    wall = lambda y: [(60, 20.05), (40, 2.05), (80, 20.05), (24, 6.05), (50, 20.05)]  # 254 px
+    near_first = lambda y: [(90, 1.05), (100, 20.05), (64, 3.05)]
+    extremes = lambda y: [(70, 10.05), (1, math.nan), (60, 10.05), (1, math.inf), (50, 0.0), (72, 5.05)]
+    n = 0
+    for fill in range(3):
+        for filt in range(3):
+            runs = (wall, near_first, extremes)[n % 3]
+            reproject_runs_seed(f"runs-fill{fill}-filter{filt}", encoding(0), rig(), 254, n % 2 * 2, 2, 1 + n % 4,
+                                fill, filt, 1 + n % 3, 3 if n % 2 else 1, center if n % 2 else left, runs)
+            n += 1
+    reproject_runs_seed("runs-clamped", encoding(0), rig(zmin=3.0, back=6.0, front=6.0), 254, 0, 2, 4, 0, 1, 1, 3,
+                        center, wall)
+    reproject_runs_seed("runs-disparity", encoding(4, scale=-0.25, sentinel=0.0), rig(), 254, 0, 2, 4, 0, 1, 1, 3,
+                        b"\x02" + bytes([128 + 32]), lambda y: [(100, 4.05), (54, 0.0), (100, 12.05)])
+
+
 def clip_seeds():
     d = ROOT / "corpus" / "clip_parser"
     d.mkdir(parents=True, exist_ok=True)
@@ -117,4 +145,5 @@ def clip_seeds():
 if __name__ == "__main__":
     depth_seeds()
     reproject_seeds()
+    reproject_runs_seeds()
     clip_seeds()

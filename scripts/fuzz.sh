@@ -5,14 +5,14 @@
 # keep it). Any crash, sanitizer finding, failed check, timeout or leak fails the run; the input
 # is saved as build-asan/fuzz-work/<target>-crash-* (or -timeout-, -leak-) and printed.
 # Needs scripts/test-sanitizers.sh's build first (it builds the targets).
-# Usage: scripts/fuzz.sh [target ...]   (default: all: clip_parser depth_decode reproject)
+# Usage: scripts/fuzz.sh [target ...]   (default: all: clip_parser depth_decode reproject reproject_runs)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root=$(pwd)
 build=build-asan
 seconds=${FUZZ_SECONDS:-60}
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(clip_parser depth_decode reproject)
+[ ${#targets[@]} -gt 0 ] || targets=(clip_parser depth_decode reproject reproject_runs)
 
 # Reports go to stderr here (libFuzzer saves the input); the same suppressions as the tests.
 export ASAN_OPTIONS="detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1"
