@@ -165,7 +165,8 @@ RowOutput convertRow(const Row& r, const std::vector<float>& src, const std::vec
 }
 
 bool sameBits(const std::vector<float>& a, const std::vector<float>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+  // memcmp of an empty vector's data() (null) would be undefined.
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
 }
 
 TEST(ImpliedChains, ChangeNoOutputBitOfARow) {
