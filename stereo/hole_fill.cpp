@@ -2,7 +2,8 @@
 // so the pass is a vectorized sweep (links; in the kernel the scatter writes them) and one
 // vectorized scan for the pairs without a link, followed by two serial walks over those
 // pairs only, for cracks and for empty runs: every crack candidate and every empty bin
-// follows a missing link.
+// follows a missing link. The pairs of implied chains (item_buffer.h) are linked by definition:
+// the scan skips them, and the walks never reach their bins (the chains' margins).
 #include "stereo/hole_fill.h"
 
 #include <algorithm>

@@ -6,9 +6,13 @@
 // `top`, stores them as a block (items and links) and compares nothing else; a group that
 // stops it places its leading lanes as a block (after a gap, up to a rounding hole or an
 // overlap), or its lanes that fall back onto written bins or out of the frame go through the
-// walk, which tests depth only where a pixel falls on bins <= top. Links between
+// walk, which tests depth only where a pixel falls on bins <= top (a group falling back onto
+// written bins takes the test at once when all its lanes lose or all win). Links between
 // consecutive source pixels placed side by side follow from the shift step alone; the
 // pairs at run ends and around depth-tested bins get the full test at the end.
+// With implyChains, a run of whole groups with one parallax after eight written bins of the
+// same chain is not written at all but recorded (ImpliedChain), its last group written as the
+// chain's right margin; a pixel depth-tested near a chain first writes the chain's bins there.
 #include "stereo/item_buffer.h"
 
 #include <algorithm>

@@ -57,7 +57,8 @@ void sampleRow(float* dst, float* depthDst, const float* src, const float* depth
 // computeTaps leave it in its first items.width entries (srcX of chain pixels only with
 // diagnostics); its per-pixel arrays hold 3 more (whole groups of four), so its size is
 // not the row's width. stream: write dst with streaming stores where they apply (RGBA, a
-// 16-byte aligned row); the same output.
+// 16-byte aligned row); the same output. The items may hold implied chains (item_buffer.h):
+// they are sampled as the spans they are, and their bins are never read.
 void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuffer& items,
                      const float* src, const float* depthSrc, int channels, int srcWidth,
                      int marginPx, Filter filter, bool diagnostics, bool stream);
