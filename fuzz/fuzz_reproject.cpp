@@ -21,19 +21,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::optional<DepthEncoding> enc = fuzz::encodingFrom(in);
   const std::optional<StereoRig> rig = fuzz::rigFrom(in);
   if (!enc || !rig) return -1;
-  const int srcW = 1 + in.byte() % 40;
-  const int margin = std::min(in.byte() % 4, (srcW - 1) / 2);
-  const int outW = srcW - 2 * margin;
-  const int h = 1 + in.byte() % 4;
-  const int ch = 1 + in.byte() % 4;
-  bool wantStats = false;
-  const ReprojectSettings s = fuzz::settingsFrom(in, wantStats);
-  const std::vector<EyeView> eyes = fuzz::eyesFrom(in);
-  cv::Mat color(h, srcW, CV_32FC(ch)), depth(h, srcW, CV_32FC1);
-  for (int y = 0; y < h; ++y) {
-    float* c = color.ptr<float>(y);
-    for (int i = 0; i < srcW * ch; ++i) c[i] = colorSample(in);
-    for (int x = 0; x < srcW; ++x) depth.at<float>(y, x) = in.sample();
+  fuzz::FrameSetup f = fuzz::frameSetupFrom(in, 1 + in.byte() % 40, 4);
+  const int ch = f.color.channels();
+  for (int y = 0; y < f.color.rows; ++y) {
+    float* c = f.color.ptr<float>(y);
+    for (int i = 0; i < f.color.cols * ch; ++i) c[i] = colorSample(in);
+    for (int x = 0; x < f.color.cols; ++x) f.depth.at<float>(y, x) = in.sample();
   }
-  return fuzz::checkReprojection(color, depth, *enc, *rig, eyes, outW, s, wantStats);
+  return fuzz::checkReprojection(f, *enc, *rig);
 }

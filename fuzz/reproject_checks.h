@@ -37,6 +37,30 @@ inline std::vector<EyeView> eyesFrom(Input& in) {
   return eyes;
 }
 
+// A frame's shape and settings, in the targets' byte order after the width: overscan, rows
+// (1 .. maxRows), channels, settings, eyes; color and depth allocated, their values left to
+// the target.
+struct FrameSetup {
+  int outW = 0;
+  ReprojectSettings settings;
+  bool wantStats = false;
+  std::vector<EyeView> eyes;
+  cv::Mat color, depth;
+};
+
+inline FrameSetup frameSetupFrom(Input& in, int srcW, int maxRows) {
+  FrameSetup f;
+  const int margin = std::min(in.byte() % 4, (srcW - 1) / 2);
+  f.outW = srcW - 2 * margin;
+  const int h = 1 + in.byte() % maxRows;
+  const int ch = 1 + in.byte() % 4;
+  f.settings = settingsFrom(in, f.wantStats);
+  f.eyes = eyesFrom(in);
+  f.color.create(h, srcW, CV_32FC(ch));
+  f.depth.create(h, srcW, CV_32FC1);
+  return f;
+}
+
 inline bool sameBytes(const cv::Mat& a, const cv::Mat& b) {
   if (a.size() != b.size() || a.type() != b.type()) return false;
   for (int y = 0; y < a.rows; ++y)
@@ -45,6 +69,7 @@ inline bool sameBytes(const cv::Mat& a, const cv::Mat& b) {
 }
 
 // Reprojects the frame and checks the result (the header's list); 0, or aborts on a failed check.
+// (checkReprojection(FrameSetup, ...) below is the targets' form.)
 inline int checkReprojection(const cv::Mat& color, const cv::Mat& depth, const DepthEncoding& enc,
                              const StereoRig& rig, const std::vector<EyeView>& eyes, int outW,
                              const ReprojectSettings& s, bool wantStats) {
@@ -104,6 +129,10 @@ inline int checkReprojection(const cv::Mat& color, const cv::Mat& depth, const D
     S3D_FUZZ_CHECK(sameBytes(out[e].color, again[e].color) && sameBytes(out[e].depth, again[e].depth),
                    "eye %zu differs with %d-row bands", e, other.bandRows);
   return 0;
+}
+
+inline int checkReprojection(const FrameSetup& f, const DepthEncoding& enc, const StereoRig& rig) {
+  return checkReprojection(f.color, f.depth, enc, rig, f.eyes, f.outW, f.settings, f.wantStats);
 }
 
 }  // namespace s3d::fuzz

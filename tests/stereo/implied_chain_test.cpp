@@ -12,7 +12,7 @@
 #include "stereo/hole_fill.h"
 #include "stereo/item_buffer.h"
 #include "stereo/raster.h"
-#include "stereo/simd.h"
+#include "tests/stereo/vector_widths.h"
 
 namespace s3d {
 namespace {
@@ -50,20 +50,8 @@ Row randomRow(std::mt19937& rng, int trial, bool withNever) {
   return r;
 }
 
-// Both vector widths (simd.h) in turn.
-template <class Body>
-void atBothWidths(Body body) {
-  const bool wide = wideVectors();
-  for (const bool useWide : {true, false}) {
-    SCOPED_TRACE(useWide ? "wide vectors" : "SSE2");
-    useWideVectors(useWide);
-    body();
-  }
-  useWideVectors(wide);
-}
-
 TEST(ImpliedChains, WrittenOutAreTheBinsAFullScatterWrites) {
-  atBothWidths([] {
+  test::atBothVectorWidths([] {
     std::mt19937 rng(11);
     long impliedBins = 0, allBins = 0;
     for (int trial = 0; trial < 200; ++trial) {
@@ -105,7 +93,7 @@ TEST(ImpliedChains, WrittenOutAreTheBinsAFullScatterWrites) {
 // exact fraction is 1 - 3 * 2^-16: below the rounding step of [512, 1024), above that of
 // [1024, 2048)): a full scatter skips one bin there, so no implied chain may span it.
 TEST(ImpliedChains, EndWhereRoundingSkipsABin) {
-  atBothWidths([] {
+  test::atBothVectorWidths([] {
     Row r;
     r.srcW = r.outW = 1600;
     const float d = 1.f - 3.f * 0x1p-15f;  // k * d + 0.5 = 1 - 3 * 2^-16
@@ -170,7 +158,7 @@ bool sameBits(const std::vector<float>& a, const std::vector<float>& b) {
 }
 
 TEST(ImpliedChains, ChangeNoOutputBitOfARow) {
-  atBothWidths([] {
+  test::atBothVectorWidths([] {
     std::mt19937 rng(12);
     std::uniform_real_distribution<float> u(0.f, 1.f);
     size_t implied = 0;

@@ -9,7 +9,7 @@
 
 #include "stereo/hole_fill.h"
 #include "stereo/item_buffer.h"
-#include "stereo/simd.h"
+#include "tests/stereo/vector_widths.h"
 
 namespace s3d {
 namespace {
@@ -125,13 +125,7 @@ void scatterRandomRows() {
 
 // With the AVX2 loops (where the CPU has them) and the SSE2 ones.
 TEST(Scatter, PlacesWhatAPlainScatterDoesWithTheLinksThatLinkItemsComputes) {
-  const bool wide = wideVectors();
-  for (const bool useWide : {true, false}) {
-    SCOPED_TRACE(useWide ? "wide vectors" : "SSE2");
-    useWideVectors(useWide);
-    scatterRandomRows();
-  }
-  useWideVectors(wide);
+  test::atBothVectorWidths(scatterRandomRows);
 }
 
 }  // namespace
