@@ -37,7 +37,7 @@ CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DS3D_SANITIZE=ON -DS3D_FUZ
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g"
 rm -rf "$logs"
 mkdir -p "$logs"
-targets=(s3d_stereo_tests s3d_io_tests s3d_render_tests s3d_stability_tests fuzz_clip_parser fuzz_depth_decode fuzz_reproject)
+targets=(s3d_stereo_tests s3d_io_tests s3d_render_tests s3d_stability_tests fuzz_clip_parser fuzz_depth_decode fuzz_reproject fuzz_reproject_runs)
 if grep -q '^s3d_cli_tests:' <(cmake --build "$build" --target help); then
   targets+=(s3d s3d_cli_tests)
 fi
