@@ -71,17 +71,19 @@ void writeChainBins(ItemBuffer& it, const ImpliedChain& c, int from, int to, con
 // around it read.
 constexpr int kTestReach = 4;
 
-// Before a pixel is depth-tested on bin b (<= top): writes the implied bins of every chain
-// that comes within kTestReach bins below b or kChainMargin above it, from b - kTestReach
-// (or its first bin) to its end, and shortens the chain to what is left before them: on
-// both sides of a chain the written bins stay a margin the hole pass and raster do not read
-// past (they read up to 3 bins right of an unchained pixel and 5 left of a chain's start).
-void writeImpliedNear(ItemBuffer& it, const Walk& w, int b) {
+// Before pixels are depth-tested on bins [lo, hi] (<= top): writes the implied bins of every
+// chain that comes within kTestReach bins below lo or kChainMargin above hi, from
+// lo - kTestReach (or its first bin) to its end, and shortens the chain to what is left before
+// them: on both sides of a chain the written bins stay a margin the hole pass and raster do
+// not read past (they read up to 3 bins right of an unchained pixel and 5 left of a chain's
+// start). Chains are ascending: the common case, none near, is one compare.
+inline void writeImpliedNear(ItemBuffer& it, const Walk& w, int lo, int hi) {
+  if (it.implied.empty() || it.implied.back().last < lo - kTestReach) return;
   for (size_t r = it.implied.size(); r-- > 0;) {
     ImpliedChain& c = it.implied[r];
-    if (c.last < b - kTestReach) break;
-    if (c.first > b + kChainMargin) continue;
-    const int from = std::max(c.first, b - kTestReach);
+    if (c.last < lo - kTestReach) break;
+    if (c.first > hi + kChainMargin) continue;
+    const int from = std::max(c.first, lo - kTestReach);
     writeChainBins(it, c, from, c.last, w.key, w.origin);
     c.last = from - 1;
     if (c.last < c.first) it.implied.erase(it.implied.begin() + std::ptrdiff_t(r));
@@ -114,7 +116,7 @@ inline void placePixel(ItemBuffer& it, Walk& w, int i, float x, float s, int b, 
     it.cls[q] = uint8_t(PixelClass::Source);
   };
   if (b <= w.top) {
-    if (!it.implied.empty() && it.implied.back().last >= b - kTestReach) writeImpliedNear(it, w, b);
+    writeImpliedNear(it, w, b, b);
     if (key < it.key[q]) {
       take();
       it.touched.push_back(b - 1);
@@ -222,20 +224,19 @@ int chainBlocks(const float* dPx, const float* key, int i, int maxBlocks, float 
   return m;
 }
 
-// With pixel i - 1 on `top`, after the vector loop wrote a group (wide: the AVX2 loop): if the
-// eight bins up to top are one chain (pairs top - 8 .. top - 1 `same`; marginKnown: the caller
-// saw them), the whole
-// blocks of eight pixels that follow with pixel i - 1's parallax, if there are at least three,
-// as one implied chain, all but the last block. Returns the pixels it took: the caller's vector
+// With pixel i - 1 on `top`, after the vector loop wrote a group: if the eight bins up to top
+// are one chain (pairs top - 8 .. top - 1 `same`; wide: the AVX2 loop, whose group of eight
+// saw them), the whole blocks of eight pixels that follow with pixel i - 1's parallax, if
+// there are at least three, as one implied chain, all but the last block. Returns the pixels it took: the caller's vector
 // loop writes the next block (it lands right above the new top), the chain's right margin;
 // the eight bins before it are its left one.
 template <bool AllScattered>
 int implyChain(ItemBuffer& it, const Walk& w, int top, const float* dPx, const float* key, int i,
-               int srcWidth, float k, int bins, bool marginKnown, bool wide) {
+               int srcWidth, float k, int bins, bool wide) {
   constexpr int kMinBlocks = 3;
   const int maxBlocks = std::min((srcWidth - i) / 8, (bins - 2 - top) / 8);
   if (maxBlocks < kMinBlocks || top < kChainMargin) return 0;
-  if (!marginKnown)
+  if (!wide)
     for (int j = top - kChainMargin; j < top; ++j)
       if (it.same[size_t(j)] == 0.f) return 0;
   const float d = dPx[i - 1];
@@ -326,10 +327,7 @@ S3D_TARGET_AVX2 inline int place8(const Bins& b, const Group8& g, const float* d
 // walk takes the group then.
 S3D_TARGET_AVX2 bool depthTest8(ItemBuffer& it, Walk& w, const Bins& b, const Group8& g,
                                 const float* dPx, int i, float k, int b0) {
-  if (!it.implied.empty() && it.implied.back().last >= b0 - kTestReach) {
-    writeImpliedNear(it, w, b0);
-    writeImpliedNear(it, w, b0 + 7);
-  }
+  writeImpliedNear(it, w, b0, b0 + 7);
   const int wins = _mm256_movemask_ps(_mm256_cmp_ps(g.key, _mm256_loadu_ps(b.key + b0), _CMP_LT_OQ));
   if (wins == 0xff) {
     place8(b, g, dPx, i, k, size_t(b0));
@@ -359,7 +357,7 @@ S3D_TARGET_AVX2 int scatterAvx2(ItemBuffer& it, Walk& w, const float* dPx, const
         const Group8 g = land8(dPx, key, i, k, origin, hi);
         if (fitting8<AllScattered>(g, expect) != 0xff) break;
         if (place8(b, g, dPx, i, k, size_t(top + 1)) == 0xff && w.imply && !chainMargin) {
-          const int taken = implyChain<AllScattered>(it, w, top + 8, dPx, key, i + 8, srcWidth, k, bins, true, true);
+          const int taken = implyChain<AllScattered>(it, w, top + 8, dPx, key, i + 8, srcWidth, k, bins, true);
           i += taken, top += taken, n += taken / 8;
           expect = _mm256_add_epi32(expect, _mm256_set1_epi32(taken));
           chainMargin = taken > 0;  // the chain's parallax ends after the next group
@@ -448,10 +446,7 @@ inline int place4(const Bins& b, const Group4& g, const float* dPx, int i, float
 // The AVX2 depthTest8 for four lanes.
 inline bool depthTest4(ItemBuffer& it, Walk& w, const Bins& b, const Group4& g, const float* dPx,
                        int i, float k, int b0) {
-  if (!it.implied.empty() && it.implied.back().last >= b0 - kTestReach) {
-    writeImpliedNear(it, w, b0);
-    writeImpliedNear(it, w, b0 + 3);
-  }
+  writeImpliedNear(it, w, b0, b0 + 3);
   const int wins = _mm_movemask_ps(_mm_cmplt_ps(g.key, _mm_loadu_ps(b.key + b0)));
   if (wins == 0xf) {
     place4(b, g, dPx, i, k, size_t(b0));
@@ -478,7 +473,7 @@ int scatterSse2(ItemBuffer& it, Walk& w, const float* dPx, const float* key, int
         const Group4 g = land4(dPx, key, i, k, origin, hi);
         if (fitting4<AllScattered>(g, expect) != 0xf) break;
         if (place4(b, g, dPx, i, k, size_t(top + 1)) == 0xf && w.imply) {
-          const int taken = implyChain<AllScattered>(it, w, top + 4, dPx, key, i + 4, srcWidth, k, bins, false, false);
+          const int taken = implyChain<AllScattered>(it, w, top + 4, dPx, key, i + 4, srcWidth, k, bins, false);
           i += taken, top += taken, n += taken / 4;
           expect = _mm_add_epi32(expect, _mm_set1_epi32(taken));
         }
@@ -563,7 +558,6 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
   sizeItems(items, items.width);  // every bin gets an item or +inf below
   assert(!keysFinite || std::all_of(key, key + srcWidth, [](float v) { return v < kInf; }));
   items.touched.clear();
-  items.implied.clear();
   Walk w;
   w.imply = implyChains;
   w.key = key;
@@ -581,10 +575,6 @@ void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int src
   for (const int j : items.touched)
     if (j >= 0 && j + 1 < bins) linkPair(items, j);
 }
-
-}  // namespace s3d
-
-namespace s3d {
 
 void writeImpliedChains(ItemBuffer& items, const float* key, int marginPx) {
   for (const ImpliedChain& c : items.implied)

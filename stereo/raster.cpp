@@ -217,33 +217,19 @@ void rasterIdentity(RasterRow& out, int outWidth, int marginPx, bool diagnostics
 
 namespace {
 
-// The first index >= j below `limit` where v is 1 (else limit), and the first index >= j
+// The first index >= j below `limit` where v is `flag` (else limit), and the first index >= j
 // where v is 0 (the array guarantees one). v holds exactly 1.f or 0.f (ItemBuffer::same),
 // readable 15 past both.
-inline int firstOne(const float* v, int j, int limit) {
+inline int firstBelow(const float* v, int j, int limit, float flag) {
 #if defined(__SSE2__)
-  const __m128 one = _mm_set1_ps(1.f);
+  const __m128 f = _mm_set1_ps(flag);
   for (; j < limit; j += 4) {
-    const int m = _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(v + j), one));
+    const int m = _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(v + j), f));
     if (m != 0) return std::min(limit, j + __builtin_ctz(unsigned(m)));
   }
   return limit;
 #else
-  while (j < limit && v[j] == 0.f) ++j;
-  return std::min(j, limit);
-#endif
-}
-// The first index in [j, limit) where v is 0, else limit; v readable up to limit + 3.
-inline int firstZeroBelow(const float* v, int j, int limit) {
-#if defined(__SSE2__)
-  const __m128 zero = _mm_setzero_ps();
-  for (; j < limit; j += 4) {
-    const int m = _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(v + j), zero));
-    if (m != 0) return std::min(limit, j + __builtin_ctz(unsigned(m)));
-  }
-  return limit;
-#else
-  while (j < limit && v[j] != 0.f) ++j;
+  while (j < limit && v[j] != flag) ++j;
   return std::min(j, limit);
 #endif
 }
@@ -278,7 +264,7 @@ inline int chainEnd(const float* same, int j, const ImpliedChain*& chain, const 
     if (chain == chainsEnd) return firstZero(same, j);
     const int firstPair = chain->first - 1;
     if (j < firstPair) {
-      const int z = firstZeroBelow(same, j, firstPair);
+      const int z = firstBelow(same, j, firstPair, 0.f);
       if (z < firstPair) return z;
     }
     j = chain->last;
@@ -323,7 +309,7 @@ void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuff
   int pending = 0;  // pixels [pending, x) still need the general way
   const ImpliedChain* chain = it.implied.data();
   for (int x = 0; x < w;) {
-    const int a = firstOne(same, x, w);  // never inside an implied chain: its margins are chains
+    const int a = firstBelow(same, x, w, 1.f);  // never inside an implied chain: its margins are chains
     if (a >= w) break;
     const int b = chainEnd(same, a + 1, chain, it.implied.data() + it.implied.size());  // same[a .. b-1] = 1: pixels [a, b - 1) chained
     int x0 = a, x1 = std::min(b - 1, w);
