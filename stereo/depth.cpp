@@ -10,11 +10,17 @@
 #include <cmath>
 #include <limits>
 
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
+#include "stereo/simd/dispatch.h"
 
-#include "stereo/simd.h"
+namespace s3d {
+// The z kind's constants, for its vector loop (depth_decode.inl).
+struct DecodeZ {
+  float sentinel, wMax, fb, invZc, dBack, dFront;
+};
+}  // namespace s3d
+
+#define S3D_KERNEL_FILE "stereo/depth_decode.inl"
+#include "stereo/simd/for_each_isa.h"
 
 namespace s3d {
 namespace {
@@ -63,43 +69,6 @@ inline float inverseDepth(float v, int x, float rayY2, float gl, const Linear01&
   }
 }
 
-#if S3D_HAVE_AVX2_PATHS
-// The z kind's vector loop eight values at a time (simd.h), lane for lane the SSE2 loop in
-// decodeMetric; returns where it stopped and ORs the invalid lanes into anyInvalid (Lazy) or
-// stores depthOut.
-template <bool Lazy>
-S3D_TARGET_AVX2 int decodeZAvx2(const ParallaxRow& out, const float* depth, int n, float sentinel,
-                                float wMax, float fb, float invZc, float dBack, float dFront,
-                                bool& anyInvalidOut) {
-  const __m256 zero = _mm256_setzero_ps(), inf = _mm256_set1_ps(std::numeric_limits<float>::infinity());
-  const __m256 fltMax = _mm256_set1_ps(FLT_MAX);
-  const __m256 sentinelV = _mm256_set1_ps(sentinel), wMaxV = _mm256_set1_ps(wMax);
-  const __m256 fbV = _mm256_set1_ps(fb), invZcV = _mm256_set1_ps(invZc);
-  const __m256 dBackV = _mm256_set1_ps(dBack), minusFront = _mm256_set1_ps(-dFront);
-  const __m256 sign = _mm256_set1_ps(-0.f), one = _mm256_set1_ps(1.f);
-  float* __restrict dPx = out.dPx;
-  float* __restrict key = out.key;
-  float* __restrict depthOut = out.depthOut;
-  __m256 anyInvalid = zero;
-  int x = 0;
-  for (; x + 8 <= n; x += 8) {
-    const __m256 v = _mm256_loadu_ps(depth + x);
-    const __m256 wRaw = _mm256_div_ps(one, v);
-    const __m256 invalid = _mm256_or_ps(_mm256_cmp_ps(v, sentinelV, _CMP_EQ_OQ), _mm256_cmp_ps(v, zero, _CMP_NGT_US));
-    const __m256 w = _mm256_andnot_ps(invalid, _mm256_min_ps(fltMax, wRaw));
-    const __m256 wc = _mm256_min_ps(wMaxV, w);
-    const __m256 dRaw = _mm256_mul_ps(fbV, _mm256_sub_ps(invZcV, wc));
-    _mm256_storeu_ps(dPx + x, _mm256_max_ps(minusFront, _mm256_min_ps(dBackV, dRaw)));
-    _mm256_storeu_ps(key + x, _mm256_xor_ps(w, sign));
-    if constexpr (Lazy)
-      anyInvalid = _mm256_or_ps(anyInvalid, invalid);
-    else
-      _mm256_storeu_ps(depthOut + x, _mm256_or_ps(_mm256_and_ps(invalid, inf), _mm256_andnot_ps(invalid, v)));
-  }
-  anyInvalidOut |= _mm256_movemask_ps(anyInvalid) != 0;
-  return x;
-}
-#endif
 
 // Branch-free per pixel (selects only), so that GCC vectorizes the common kinds. Lazy: the
 // z kind's vector loop leaves depthOut unwritten while no value is invalid, and returns
@@ -127,53 +96,26 @@ bool decodeMetric(const ParallaxRow& out, const float* depth, int n, int y, int 
   constexpr float kInf = std::numeric_limits<float>::infinity();
   int x = 0;
   bool lazyTail = false;  // Lazy and every value valid
-#if defined(__SSE2__)
   if constexpr (Kind == DepthKind::Z && !Flags) {
     // The common kind by hand: GCC's if-conversion of the loop below costs twice as much.
-    // Each min/max takes its operands in the order that makes it the std:: call below,
-    // so that equal values (and signed zeros) come out the same.
-    const __m128 zero = _mm_setzero_ps(), inf = _mm_set1_ps(kInf), fltMax = _mm_set1_ps(FLT_MAX);
-    const __m128 sentinelV = _mm_set1_ps(sentinel), wMaxV = _mm_set1_ps(wMax);
-    const __m128 fbV = _mm_set1_ps(fb), invZcV = _mm_set1_ps(invZc);
-    const __m128 dBackV = _mm_set1_ps(dBack), minusFront = _mm_set1_ps(-dFront);
-    const __m128 sign = _mm_set1_ps(-0.f), one = _mm_set1_ps(1.f);
-    float* __restrict dPx = out.dPx;
-    float* __restrict key = out.key;
-    float* __restrict depthOut = out.depthOut;
-    __m128 anyInvalid = zero;
-    bool wideInvalid = false;
-#if S3D_HAVE_AVX2_PATHS
-    if (wideVectors())
-      x = decodeZAvx2<Lazy>(out, depth, n, sentinel, wMax, fb, invZc, dBack, dFront, wideInvalid);
-#endif
-    for (; x + 4 <= n; x += 4) {
-      const __m128 v = _mm_loadu_ps(depth + x);
-      const __m128 wRaw = _mm_div_ps(one, v);  // v > 0: in (0, inf], so wRaw >= 0 holds
-      const __m128 invalid = _mm_or_ps(_mm_cmpeq_ps(v, sentinelV), _mm_cmpngt_ps(v, zero));
-      const __m128 w = _mm_andnot_ps(invalid, _mm_min_ps(fltMax, wRaw));
-      const __m128 wc = _mm_min_ps(wMaxV, w);
-      const __m128 dRaw = _mm_mul_ps(fbV, _mm_sub_ps(invZcV, wc));
-      _mm_storeu_ps(dPx + x, _mm_max_ps(minusFront, _mm_min_ps(dBackV, dRaw)));
-      _mm_storeu_ps(key + x, _mm_xor_ps(w, sign));
-      if constexpr (Lazy)
-        anyInvalid = _mm_or_ps(anyInvalid, invalid);
-      else
-        _mm_storeu_ps(depthOut + x, _mm_or_ps(_mm_and_ps(invalid, inf), _mm_andnot_ps(invalid, v)));
-    }
+    const DecodeZ p{sentinel, wMax, fb, invZc, dBack, dFront};
+    bool vectorInvalid = false;
+    const auto kernel = Lazy ? pickKernel(sse2::decodeZLazy, avx2::decodeZLazy, avx512::decodeZLazy)
+                             : pickKernel(sse2::decodeZStored, avx2::decodeZStored, avx512::decodeZStored);
+    x = kernel(out.dPx, out.key, out.depthOut, depth, n, p, vectorInvalid);
     if constexpr (Lazy) {
       bool tailInvalid = false;
       for (int q = x; q < n; ++q) tailInvalid |= (depth[q] == sentinel) | !(depth[q] > 0.f);
-      if (_mm_movemask_ps(anyInvalid) == 0 && !wideInvalid && !tailInvalid) {
+      if (!vectorInvalid && !tailInvalid) {
         lazyTail = true;  // the scalar loop below still writes the tail: harmless
       } else {
         for (int q = 0; q < x; ++q) {  // the vector loop's select, as it would have stored it
           const float v = depth[q];
-          depthOut[q] = (v == sentinel) | !(v > 0.f) ? kInf : v;
+          out.depthOut[q] = (v == sentinel) | !(v > 0.f) ? kInf : v;
         }
       }
     }
   }
-#endif
   for (; x < n; ++x) {
     const float v = depth[x];
     bool valid;
