@@ -2,7 +2,7 @@
 // The bundled sample frame: an analytic scene (textured ground plane, a back wall, spheres at
 // known depths) ray-cast exactly, from the center camera or from either true eye, so that
 // reprojection can be checked against a real second view before the full renderer exists.
-// Camera model = ../shared/DESIGN.md's parallax model: an eye at offset k*b along x keeps a
+// Camera model = the parallax model of docs/parallax.md: an eye at offset k*b along x keeps a
 // parallel axis and shifts its sensor so that the plane z = convergence has zero parallax.
 //
 // Scene space: metres, x right, y up, the camera looks down +z (image y goes down). Shading is

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Peak memory of a long batch conversion (issue 3): the 1080p sample frame as an N-frame EXR
+# Peak memory of a long batch conversion: the 1080p sample frame as an N-frame EXR
 # sequence (hard links: no disk cost) converted to stereo EXR, with the default thread count
 # and with --threads 1. Prints the peak resident set (VmHWM, from --summary) and the stage
 # times. Usage: scripts/bench-batch-memory.sh [FRAMES=500]   (after scripts/build.sh s3d)

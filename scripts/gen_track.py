@@ -235,7 +235,7 @@ clip = {
   "splines": splines,
   "instances": instances,
   "probes": probes,
-  # Everything issue 6 adds: shadows of the cars in two cascades to 60 m (and the lightmap and
+  # Every frame feature: shadows of the cars in two cascades to 60 m (and the lightmap and
   # proxy shadows, which need no key), bloom off the floodlights, a graded look, MLAA, motion blur.
   "effects": {"shadowDistance": 60, "bloom": True, "bloomThreshold": 1.0, "bloomIntensity": 0.25,
               "grade": "warm", "mlaa": True, "motionBlur": True},

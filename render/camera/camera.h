@@ -1,6 +1,6 @@
 #pragma once
 // The renderer's cameras: the center camera and the two true eyes, exactly the parallax model
-// of ../shared/DESIGN.md so that a diffuse plane reprojected by s3d matches the true eye.
+// of docs/parallax.md so that a diffuse plane reprojected by s3d matches the true eye.
 //
 // World: metres, right-handed, z up. A camera has a pose (position, forward, up; right =
 // forward x up). View space: x = right, y = up, z = forward; z is the planar depth that the

@@ -1,6 +1,6 @@
 #pragma once
 // One frame of a clip: the center view, optionally the true left and right eyes, and the
-// exposure carried from frame to frame (RENDER_REFERENCE.md section 4: pre-exposure by the
+// exposure carried from frame to frame (docs/renderer.md section 4: pre-exposure by the
 // previous frame's adapted luminance, none on the first frame).
 
 #include <filesystem>
@@ -71,7 +71,7 @@ SceneLighting prepareSceneLighting(const Scene& scene, const SceneMeshes& meshes
 
 // The buffer value that pre-exposure puts the adapted luminance at: 1.0 for 7e3, whose
 // normals start at 0.25 (mid-grey at 0.18 would sit in its coarse denormals; 1.0 leaves five
-// stops of headroom and measured 2.6x less display error than 0.18), the key 0.18 elsewhere.
+// stops of headroom; docs/renderer.md section 4), the key 0.18 elsewhere.
 double preExposureKeyFor(HdrFormat format);
 
 struct RenderedFrame {

@@ -1,5 +1,5 @@
 // Log-average luminance with a deterministic parallel reduction, and the pre-exposure /
-// adaptation bookkeeping of RENDER_REFERENCE.md section 4.
+// adaptation bookkeeping of docs/renderer.md section 4.
 #include "render/hdr/exposure.h"
 
 #include <tbb/blocked_range.h>

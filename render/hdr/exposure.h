@@ -1,5 +1,5 @@
 #pragma once
-// Exposure, RENDER_REFERENCE.md section 4 [R: Reinhard et al. 2002]: luminance, the log-average
+// Exposure, docs/renderer.md section 4 [R: Reinhard et al. 2002]: luminance, the log-average
 // luminance L^ = exp(mean ln(delta + L)), exposure k = key / L^, and pre-exposure across frames.
 //
 // A frame with pre-exposure (the renderer's loop; `state` lives with the clip):
@@ -47,8 +47,8 @@ struct ExposureSettings {
   double key = 0.18;             // a: the display value the adapted luminance maps to
   double delta = 1e-4;           // delta of the log average, in scene-referred luminance units
   // Pre-exposure s_n = preExposureKey / L~_{n-1} puts the previous adapted luminance at this
-  // buffer value. The reference uses the key (0.18); for 7e3 a value >= 0.25 keeps mid-grey out
-  // of the denormals (the reference's own pitfall), e.g. 1.0 leaves 5 stops of headroom.
+  // buffer value, by default the key (0.18); for 7e3 a value >= 0.25 keeps mid-grey out of
+  // its coarse denormals, e.g. 1.0 leaves 5 stops of headroom (docs/renderer.md section 4).
   double preExposureKey = 0.18;
   double minPreExposure = 1e-8;  // guards s -> 0 (a blinding previous frame)
   double maxPreExposure = 1e8;   // guards huge s (a black previous frame)
@@ -62,7 +62,7 @@ struct AdaptationState {
 };
 
 // Settings to measure a buffer that holds s * radiance: delta scaled to s * delta, so that
-// L^(buffer) / s is exactly L^(radiance) (reference step 3 holds otherwise only up to delta,
+// L^(buffer) / s is exactly L^(radiance) (with an unscaled delta it holds only up to delta,
 // a 1% exposure bias for a scene at L ~ 0.01), and L clamped to the format's maximum.
 LogLuminanceSettings bufferLogLuminanceSettings(double preExposure, double formatMaxLuminance,
                                                 const ExposureSettings& settings = {});

@@ -1,7 +1,7 @@
-// 7e3 encode/decode on bit patterns, as DirectXTex's FloatTo7e3 / FloatFrom7e3 with the
-// reference's two changes: saturate from 0x41FF8000 (the first input that would round past
-// 0x3FF and wrap to 0), and cap the denormal shift at 24 (a shift >= 32 is undefined in C++;
-// 24 already shifts the whole 24-bit significand out).
+// 7e3 encode/decode on bit patterns, as DirectXTex's FloatTo7e3 / FloatFrom7e3 with two
+// changes (docs/renderer.md section 3): saturate from 0x41FF8000 (the first input that would
+// round past 0x3FF and wrap to 0), and cap the denormal shift at 24 (a shift >= 32 is undefined
+// in C++; 24 already shifts the whole 24-bit significand out).
 #include "render/hdr/float7e3.h"
 
 #include <algorithm>

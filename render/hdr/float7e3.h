@@ -1,5 +1,5 @@
 #pragma once
-// Xbox 360 7e3 float (A2B10G10R10F_EDRAM), RENDER_REFERENCE.md section 3 [DXT FloatTo7e3][XEN].
+// Xbox 360 7e3 float (A2B10G10R10F_EDRAM), docs/renderer.md section 3 [DXT FloatTo7e3][XEN].
 // Per channel 10 bits: exponent in bits 9:7, mantissa in 6:0, bias 3, no sign, no Inf/NaN.
 //   decode: e = 0 -> m/512; else 2^(e-3) * (1 + m/128).
 //   range [0, 31.875] (code 0x3FF); smallest normal 0.25; denormal step 1/512.
@@ -15,9 +15,9 @@ namespace s3d {
 inline constexpr float k7e3Max = 31.875f;           // code 0x3FF
 inline constexpr float k7e3SmallestNormal = 0.25f;  // code 0x080
 
-// Float to a 10-bit 7e3 code, round to nearest even (the reference's four steps, with the
-// saturation step u >= 0x41FF8000 -> 0x3FF so 31.9 does not wrap to 0). NaN, -0 and negatives
-// give 0; above 31.9375 (and +inf) gives 0x3FF.
+// Float to a 10-bit 7e3 code, round to nearest even (the four steps of docs/renderer.md
+// section 3, with the saturation step u >= 0x41FF8000 -> 0x3FF so 31.9 does not wrap to 0).
+// NaN, -0 and negatives give 0; above 31.9375 (and +inf) gives 0x3FF.
 std::uint32_t encode7e3(float value);
 // A 10-bit code (higher bits ignored) to its exact float value.
 float decode7e3(std::uint32_t code);

@@ -1,5 +1,5 @@
 // Half float on bit patterns: DirectXMath's scalar XMConvertFloatToHalf (round to nearest even,
-// with sticky bits on the denormal path) after the reference's clamp to 65504.
+// with sticky bits on the denormal path) after a clamp to 65504.
 #include "render/hdr/half16.h"
 
 #include <bit>

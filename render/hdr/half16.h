@@ -1,5 +1,5 @@
 #pragma once
-// IEEE 754 binary16 ("16F"), RENDER_REFERENCE.md section 3 [PV: DirectXMath XMConvertFloatToHalf].
+// IEEE 754 binary16 ("16F"), docs/renderer.md section 3 [PV: DirectXMath XMConvertFloatToHalf].
 // 1 sign, 5 exponent, 10 mantissa bits, bias 15. Max 65504, smallest normal 2^-14, smallest
 // denormal 2^-24, worst relative rounding error on normals 2^-11 = 0.049%.
 // Half is signed, so negatives are kept (SH irradiance can be negative); only the magnitude

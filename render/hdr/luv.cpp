@@ -36,7 +36,7 @@ cv::Vec3f fromFolded(double xHat, double y, double dHat) {
 
 std::uint8_t unorm8(double v) { return static_cast<std::uint8_t>(std::floor(std::clamp(v, 0.0, 1.0) * 255.0 + 0.5)); }
 
-// (u, v) bytes of the chroma, after the reference's clamp of X^, Y, D^ to >= 1e-6.
+// (u, v) bytes of the chroma, after clamping X^, Y, D^ to >= 1e-6.
 void encodeChroma(const Folded& f, std::uint8_t& u, std::uint8_t& v) {
   const double xHat = std::max(f.xHat, 1e-6), y = std::max(f.y, 1e-6), dHat = std::max(f.dHat, 1e-6);
   u = unorm8(xHat / dHat);

@@ -1,5 +1,5 @@
 #pragma once
-// The Luv family, RENDER_REFERENCE.md section 3: LogLuv 32 [W: Ward's matrices; E: Ericson's
+// The Luv family, docs/renderer.md section 3: LogLuv 32 [W: Ward's matrices; E: Ericson's
 // folded shader] and PS3Luv (the Cars 2 talk's appendix). Both store the chroma (u, v) of
 // Ward's RGB->XYZ folded into one matrix (X^, Y, D^), u = X^/D^, v = Y/D^, each as UNORM8; they
 // differ in the luminance:
@@ -16,7 +16,7 @@ namespace s3d {
 
 inline constexpr double kPs3LuvMaxY = (65535.0 / 8192.0) * (65535.0 / 8192.0);  // 63.998
 
-// (X^, Y, D^) = kLuvFolded * (R, G, B), and its 4-digit inverse, as the reference gives them.
+// (X^, Y, D^) = kLuvFolded * (R, G, B), and its 4-digit inverse, as docs/renderer.md gives them.
 inline constexpr double kLuvFolded[3][3] = {
     {0.2209, 0.1138, 0.0102}, {0.3390, 0.6780, 0.1130}, {0.4184, 0.7319, 0.2969}};
 inline constexpr double kLuvFoldedInverse[3][3] = {
@@ -27,7 +27,7 @@ double wardLuminance(const cv::Vec3f& rgb);
 
 // Linear RGB to (u, v, z, w) bytes.
 cv::Vec4b encodeLogLuv(const cv::Vec3f& rgb);
-// (u, v, z, w) bytes to linear RGB with the reference's 4-digit inverse matrix (accurate to
+// (u, v, z, w) bytes to linear RGB with the 4-digit inverse matrix (accurate to
 // ~3e-5). A v byte of 0 (never written by the encoder: v >= 0.38 for RGB >= 0) decodes as black.
 cv::Vec3f decodeLogLuv(const cv::Vec4b& luv);
 // The Ward luminance Y a LogLuv pixel holds: 2^((z8 + w8/255 - 127)/2).

@@ -1,5 +1,5 @@
 #pragma once
-// R11G11B10_FLOAT, RENDER_REFERENCE.md section 3 [PV: DirectXMath XMStoreFloat3PK].
+// R11G11B10_FLOAT, docs/renderer.md section 3 [PV: DirectXMath XMStoreFloat3PK].
 // R in bits 10:0 and G in 21:11 (5-bit exponent, 6-bit mantissa), B in 31:22 (5e, 5m); bias 15,
 // no sign. decode: e = 31 -> Inf/NaN; e = 0 -> (m/64)*2^-14 (m/32 for B); else 2^(e-15)(1 + m/64).
 // Max 65024 (R, G) and 64512 (B); smallest normal 2^-14; worst relative rounding error on

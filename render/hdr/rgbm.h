@@ -1,5 +1,5 @@
 #pragma once
-// RGBM (range 6, 8 bits per channel), RENDER_REFERENCE.md section 3 [K: Karis, "RGBM color
+// RGBM (range 6, 8 bits per channel), docs/renderer.md section 3 [K: Karis, "RGBM color
 // encoding"]. encode: c' = c/6; M = ceil(255 * clamp(max(c'r, c'g, c'b, 1e-6), 0, 1)) / 255;
 // rgb = c'/M; all four stored as UNORM8 (round to nearest, saturate). decode: 6 * rgb * M.
 // Range [0, 6]; smallest nonzero 6/255^2 ~ 9.2e-5. Negatives and NaN store 0, > 6 saturates.

@@ -2,7 +2,7 @@
 // round(255 * srgb(c)) steps up, so it is exact and needs no pow per pixel. A 4096-bucket table
 // gives the code at each bucket's start; the steepest slope (12.92 * 255 codes per unit) is
 // below one code per bucket, so one or two compares finish it (a binary search over the 255
-// thresholds mispredicts its branches and was 5x slower).
+// thresholds would mispredict its branches).
 #include "render/hdr/srgb8.h"
 
 #include <algorithm>

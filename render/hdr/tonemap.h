@@ -1,5 +1,5 @@
 #pragma once
-// Tone mapping and display output, RENDER_REFERENCE.md section 4.
+// Tone mapping and display output, docs/renderer.md section 4.
 //   Reinhard [R]: x/(1+x), applied per channel to x = k*c (so saturated colours desaturate
 //     towards white as they brighten; the luminance-only variant is not offered).
 //   Hable [H]: f(x) = (x(Ax+CB)+DE)/(x(Ax+B)+DF) - E/F with A=0.15, B=0.50, C=0.10, D=0.20,

@@ -1,5 +1,5 @@
 #pragma once
-// Morphological anti-aliasing (Reshetov, HPG 2009; RENDER_REFERENCE.md section 6), on
+// Morphological anti-aliasing (Reshetov, HPG 2009; docs/renderer.md section 6), on
 // display-encoded RGB: edges where the gamma-space luma of a pixel and its top (left)
 // neighbour differ by >= threshold; every run of such edges along a row (column), up to
 // maxRun pixels, is classified by the crossing edges at its two ends as L (one end steps),
@@ -19,7 +19,7 @@ struct MlaaSettings {
   int maxRun = 32;         // longest edge run followed, pixels
 };
 
-// Working memory of mlaa, kept from frame to frame (fresh pages cost more than the filter here).
+// Working memory of mlaa, kept from frame to frame (fresh pages would cost more than the filter).
 struct MlaaScratch {
   cv::Mat luma, top, left, up, down, lw, rw, leftT, topT, lwT, rwT;
 };

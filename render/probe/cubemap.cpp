@@ -1,6 +1,6 @@
 // Cubemap texel geometry and SH projection (Filament libs/ibl CubemapUtils.cpp solidAngle and
 // CubemapSH.cpp computeSH; D3DX SHProjectCubeMap normalises by the summed approximate solid
-// angle instead; RENDER_REFERENCE.md section 1).
+// angle instead; docs/renderer.md section 1).
 #include "render/probe/cubemap.h"
 
 #include <tbb/parallel_for.h>

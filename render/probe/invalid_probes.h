@@ -4,7 +4,7 @@
 // Laine 2006). They are replaced from valid neighbours: each pass sets every still-missing
 // probe with at least one known 6-neighbour to their mean (known = valid or set by an earlier
 // pass), until none is missing; a volume without any valid probe takes `fallback` everywhere.
-// (The cheap equivalent of K&L's least-squares fit, RENDER_REFERENCE.md section 2.)
+// (The cheap equivalent of K&L's least-squares fit, docs/renderer.md section 2.)
 
 #include <cstdint>
 #include <vector>

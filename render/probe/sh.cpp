@@ -1,6 +1,6 @@
 // Order-3 SH basis, projection of a directional light and the irradiance convolution
 // (Ramamoorthi & Hanrahan 2001, "An Efficient Representation for Irradiance Environment Maps";
-// constants and signs as DirectXMath's sh_eval_basis_2, RENDER_REFERENCE.md section 1).
+// constants and signs as DirectXMath's sh_eval_basis_2, docs/renderer.md section 1).
 #include "render/probe/sh.h"
 
 #include <cmath>

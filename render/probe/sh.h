@@ -1,6 +1,6 @@
 #pragma once
 // Order-3 spherical harmonics (bands 0-2, 9 RGB coefficients, 108 bytes): the light probe's
-// payload (RENDER_REFERENCE.md section 1). Basis and signs are DirectXMath's (Condon-Shortley),
+// payload (docs/renderer.md section 1). Basis and signs are DirectXMath's (Condon-Shortley),
 // index i = l(l+1)+m, z up. A radiance SH holds the projection L_i = integral L(w) Y_i(w) dw; an
 // irradiance SH holds it convolved with the clamped cosine (band l times A_l: pi, 2pi/3, pi/4),
 // so that evaluating it at a unit normal gives the irradiance E(n) directly.

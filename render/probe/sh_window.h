@@ -1,7 +1,7 @@
 #pragma once
 // Windowing (deringing) of order-3 SH, for environments with a very bright small light: a
 // truncated SH of a sun rings into negative irradiance on the far side (a delta light gives
-// E/E_perp = 3/32 + t/2 + 15/32 t^2, minimum -0.0396 at 122 degrees from it; RENDER_REFERENCE.md
+// E/E_perp = 3/32 + t/2 + 15/32 t^2, minimum -0.0396 at 122 degrees from it; docs/renderer.md
 // section 1). Band l is multiplied by h_l (h_0 = 1 keeps the average).
 
 #include "render/probe/sh.h"

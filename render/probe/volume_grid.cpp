@@ -6,7 +6,7 @@
 namespace s3d {
 namespace {
 
-// One axis: i0, i1 and the weight t of i1 (RENDER_REFERENCE.md section 2).
+// One axis: i0, i1 and the weight t of i1 (docs/renderer.md section 2).
 struct AxisSample {
   int i0, i1;
   float t;

@@ -3,7 +3,7 @@
 // oriented box (N probes on an axis of length L sit at (i + 0.5) L / N, like a volume texture's
 // texels, so that the box can reach down to the ground while its lowest probes stay above it),
 // stored in one contiguous array (index x + nx (y + ny z)), looked up in O(1) by offset and
-// blended trilinearly (RENDER_REFERENCE.md section 2, with g = u N - 0.5 clamped to [0, N - 1]
+// blended trilinearly (docs/renderer.md section 2, with g = u N - 0.5 clamped to [0, N - 1]
 // in place of u (N - 1) for probes on cell corners). Between the outermost probes and the box
 // the lookup holds their values. An axis with one probe is one slice at the box's middle: 2D,
 // 1D and single-point volumes are bilinear, linear and constant, with no division by N - 1 = 0.

@@ -1,6 +1,6 @@
 #pragma once
 // The G-buffer the rasterizer writes and the shading pass reads: per pixel, what the
-// nearest surface at the pixel center is (RENDER_REFERENCE.md section 7).
+// nearest surface at the pixel center is (docs/renderer.md section 7).
 
 #include <opencv2/core.hpp>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The tiled CPU rasterizer: draw items in, G-buffer out (RENDER_REFERENCE.md section 7).
+// The tiled CPU rasterizer: draw items in, G-buffer out (docs/renderer.md section 7).
 //
 // Pipeline: vertices to clip space (items and vertex blocks in parallel); per chunk of
 // consecutive triangles (in parallel): frustum rejection, clipping against the near plane
@@ -41,7 +41,7 @@ void rasterize(GBuffer& out, const Camera& cam, std::span<const DrawItem> items,
 
 // The working memory of rasterize() (transformed vertices, set-up triangles, bins, tile
 // buffers, ~200 bytes per triangle). A render loop keeps one and passes it to every frame
-// so that steady-state frames allocate and page-fault nothing (this VM's page faults cost
+// so that steady-state frames allocate and page-fault nothing (fresh pages would cost
 // more than the rasterization). One scratch per concurrent rasterize() call.
 struct RasterScratchData;
 struct RasterScratch {

@@ -1,6 +1,6 @@
 #pragma once
 // Triangle setup and coverage: vertices snapped to fixed point, integer edge functions, the
-// top-left fill rule, samples at pixel centers (RENDER_REFERENCE.md section 7; F. Giesen,
+// top-left fill rule, samples at pixel centers (docs/renderer.md section 7; F. Giesen,
 // "Triangle rasterization in practice", 2013).
 //
 // Screen space: pixels, x right, y down; pixel (i, j) covers [i, i+1) x [j, j+1) and is

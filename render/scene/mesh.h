@@ -3,7 +3,7 @@
 // (render/scene/, which tessellates primitives into meshes and poses instances per frame)
 // and the rasterizer (render/raster/, which draws them).
 //
-// World space: metres, right-handed, z up (the SH basis of RENDER_REFERENCE.md uses z up too).
+// World space: metres, right-handed, z up (the SH basis of docs/renderer.md uses z up too).
 
 #include <opencv2/core.hpp>
 

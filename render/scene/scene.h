@@ -195,7 +195,7 @@ struct SkyLight {
 
 // ---- Stereo, frames, output ----
 
-// The clip's stereo rig (DESIGN.md's parallax model). A clamp of 0 is off.
+// The clip's stereo rig (docs/parallax.md). A clamp of 0 is off.
 struct ClipStereo {
   double interaxial = 0;    // b, metres; 0 = no stereo (both eyes see the center view)
   double convergence = std::numeric_limits<double>::infinity();  // z_c, metres, > 0
@@ -210,7 +210,7 @@ struct ClipFrames {
   double fps = 24;
 };
 
-// The clip's post effects and shadow range (issue 6); `s3d render` flags can add to them.
+// The clip's post effects and shadow range; `s3d render` flags can add to them.
 struct ClipEffects {
   double shadowDistanceM = 60;  // far end of the dynamic shadow cascades, metres
   bool bloom = false;

@@ -1,5 +1,5 @@
 #pragma once
-// Cascaded shadow maps for the dynamic casters (RENDER_REFERENCE.md section 5): the view
+// Cascaded shadow maps for the dynamic casters (docs/renderer.md section 5): the view
 // frustum up to a reduced shadow distance cut into slices by the practical split scheme
 // [PSSM], z_i = lambda n (f/n)^(i/N) + (1 - lambda)(n + (f - n) i/N), each slice fitted with a
 // bounding sphere and a texel-snapped orthographic map [MSS]. Beyond the shadow distance a

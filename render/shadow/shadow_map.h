@@ -1,5 +1,5 @@
 #pragma once
-// Orthographic sun shadow maps (RENDER_REFERENCE.md section 5): depth-only rasterization of
+// Orthographic sun shadow maps (docs/renderer.md section 5): depth-only rasterization of
 // casters seen from the sun, and the biased 2x2 PCF test that reads them.
 //
 // Light space: `toSun` is the unit direction toward the sun; right and up complete an
@@ -45,7 +45,7 @@ void fitShadowMap(ShadowMap& map, const LightBasis& basis, const cv::Vec3d& cent
 void renderShadowMap(ShadowMap& map, std::span<const DrawItem> casters);
 
 // Depth bias for a receiver whose normal makes angle theta with the sun: b0 + b1 * tan(theta),
-// clamped to maxBiasM (RENDER_REFERENCE.md section 5, the CPU form); grazing angles and
+// clamped to maxBiasM (docs/renderer.md section 5, the CPU form); grazing angles and
 // back-facing normals get the clamp rather than inf.
 struct ShadowBias {
   double constantM = 0.05;   // b0, metres

@@ -1,5 +1,5 @@
 #pragma once
-// The deferred shadow mask at 1/16 resolution (RENDER_REFERENCE.md section 5, as the Cars 2
+// The deferred shadow mask at 1/16 resolution (docs/renderer.md section 5, as the Cars 2
 // talk describes it): one shadow test per 4x4 block at the block's center pixel; a block
 // whose value and whose eight neighbours' values are all exactly 0 or all exactly 1, all in
 // one cascade, and whose own depths neither cross a cascade boundary nor spread widely is
@@ -40,7 +40,7 @@ struct ShadowMaskStats {
 };
 
 // Working memory of deferredShadowMask, kept from frame to frame so that steady-state frames
-// allocate nothing (page faults cost more than the mask on this VM).
+// allocate nothing (fresh pages would cost more than the mask).
 struct ShadowMaskScratch {
   std::vector<float> blockValue;
   std::vector<int> blockCascade;

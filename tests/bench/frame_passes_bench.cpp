@@ -1,4 +1,4 @@
-// Issue 6 figures: frame 24 of clips/track.json at 1280x720 with every feature (lightmap,
+// The frame's figures: frame 24 of clips/track.json at 1280x720 with every feature (lightmap,
 // proxy shadows, two cascades, the 1/16 shadow mask, bloom, grade, MLAA, motion blur), the time
 // of each pass, the shadow mask's share of re-evaluated pixels and its error against the
 // full-resolution mask, the cost of 4 split-screen viewports against 1 (clips/split4.json),

@@ -1,4 +1,4 @@
-// Light-probe lookup (issue 5): per object at the mesh center (as shipped), per vertex and per
+// Light-probe lookup: per object at the mesh center (as shipped), per vertex and per
 // pixel, each timed on one 1280x720 frame of clips/track.json (frame setup + the per-pixel
 // planes the shading reads), and each one's error against a per-pixel ground truth: the
 // per-pixel lookup in a field baked with 2x denser probes on every axis of every volume.

@@ -1,8 +1,8 @@
-// Speed of the tiled rasterizer (issue 4): draw items to a full G-buffer at 1280x720, a
+// Speed of the tiled rasterizer: draw items to a full G-buffer at 1280x720, a
 // scene of ~49k triangles (a 100 x 100 quad ground grid reaching behind the camera, so the
 // near plane clips it, and 28 UV spheres of 1024 triangles along the road), at 1 and 2
 // threads. The G-buffer and the rasterizer's scratch are reused across iterations (as a clip
-// render does) and touched once before timing: page faults are expensive on this VM.
+// render does) and touched once before timing: first-touch page faults are not what it measures.
 // Needs s3d_render on s3d_bench's link line.
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-// Speed of the renderer (issue 4): one 1280x720 frame of clips/track.json, the center view
+// Speed of the renderer: one 1280x720 frame of clips/track.json, the center view
 // (rasterize, shade, store in 16F) against the two true eyes, and the stereo conversion of
 // the center view into both eyes. Prints the frame time against the 33 ms target (the
 // talk's 30 fps) and the ratio (center render + conversion) / (two true eye renders):

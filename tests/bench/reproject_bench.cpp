@@ -1,9 +1,9 @@
-// Speed of the stereo core against same-run baselines (issue 2):
+// Speed of the stereo core against same-run baselines:
 // both eyes of a 1920x1080 RGBA float frame + float depth, linear filter, stretch fill,
 // against two cv::remap (INTER_LINEAR, same image) and a memcpy of the same bytes
 // (source color + depth into each eye's color + depth), at 1 and 2 threads. Every
 // contender allocates its outputs once, runs one untimed pass of exactly what it times (the
-// first touch of the pages: page faults are expensive on this VM, and warm caches and TLBs
+// first touch of the pages, whose faults are not what it measures, and warm caches and TLBs
 // for all alike), then times passes into the same buffers, as a sequence conversion does.
 // Also the two ways of storing output rows (OutputStores) and the SSE2-only loops side by side.
 // Run: build/tests/s3d_bench   (prints ratios after the table)
@@ -111,7 +111,7 @@ s3d::ReprojectSettings withStores(s3d::OutputStores stores) {
   return s;
 }
 
-// The issue's contender: default settings (output stores chosen by OutputStores::Auto).
+// The main contender: default settings (output stores chosen by OutputStores::Auto).
 void BM_StereoBothEyes(benchmark::State& state) { bothEyes(state, frame()); }
 
 // Finer: the two ways of storing the output rows, whichever Auto picks on this machine.
@@ -129,7 +129,7 @@ void BM_StereoBothEyesSse2(benchmark::State& state) {
 }
 
 // Finer: the general path alone (no chains of one shift), to see what content that is not
-// made of fronto-parallel surfaces costs. Not one of the issue's three contenders.
+// made of fronto-parallel surfaces costs. Not one of the three contenders of the comparison.
 void BM_StereoBothEyesSlanted(benchmark::State& state) { bothEyes(state, slantedFrame()); }
 void BM_StereoBothEyesSlantedSse2(benchmark::State& state) {
   const Sse2Only sse2;

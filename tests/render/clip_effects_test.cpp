@@ -1,4 +1,4 @@
-// The clip keys of issue 6: `effects` and `viewports`, parsed with errors that name the file,
+// The clip keys `effects` and `viewports`, parsed with errors that name the file,
 // the key and the problem.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// clips/track.json is the racing scene the issue asks for: it loads, has four dynamic cars on
+// clips/track.json is the bundled racing scene: it loads, has four dynamic cars on
 // the track, 48 frames at 24 fps, an overpass or tunnel over the track, and a moderate
 // triangle count; the cars stay on the road and never overlap.
 #include "render/scene/clip_parser.h"

@@ -1,4 +1,4 @@
-// A whole frame with every issue 6 feature (lightmap, proxy shadows, cascades, the mask,
+// A whole frame with every frame feature (lightmap, proxy shadows, cascades, the mask,
 // motion blur, bloom, grade, MLAA) is identical for any thread count and tile size, and a
 // grazing or set sun gives no NaN or inf.
 #include <gtest/gtest.h>

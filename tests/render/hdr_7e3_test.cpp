@@ -1,5 +1,5 @@
 // 7e3 (Xbox 360 A2B10G10R10F_EDRAM): exact codes, the saturation step, clamps and the measured
-// precision against RENDER_REFERENCE.md section 3.
+// precision against docs/renderer.md section 3.
 #include "render/hdr/float7e3.h"
 
 #include <gtest/gtest.h>
@@ -96,8 +96,8 @@ TEST(Hdr7e3, RelativeErrorOnNormalsIsBelowTwoToMinus8) {
 }
 
 // Below 0.25 the step is a constant 1/512, so the error is absolute: at most half a step. The
-// reference's "1.1% at 0.18, 20% at 0.01" are that step relative to the value (1/512/x); the
-// worst rounding error is half of it.
+// figures "1.1% at 0.18, 20% at 0.01" (docs/renderer.md section 3) are that step relative to
+// the value (1/512/x); the worst rounding error is half of it.
 TEST(Hdr7e3, DenormalErrorIsHalfAnAbsoluteStep) {
   double worstAbs = 0;
   for (int i = 0; i < 100000; ++i) {

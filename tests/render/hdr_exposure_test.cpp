@@ -1,5 +1,5 @@
 // Exposure: log-average luminance (black frames, a 1e6 pixel, NaN/inf pixels, determinism),
-// k = key / L^, pre-exposure and adaptation across frames (RENDER_REFERENCE.md section 4).
+// k = key / L^, pre-exposure and adaptation across frames (docs/renderer.md section 4).
 #include "render/hdr/exposure.h"
 
 #include <gtest/gtest.h>

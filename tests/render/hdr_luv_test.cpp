@@ -1,5 +1,5 @@
 // LogLuv 32 and PS3Luv: the folded matrices against Ward's, exact bytes, luminance precision
-// against the reference's steps, chroma error, clamps.
+// against the steps of docs/renderer.md section 3, chroma error, clamps.
 #include "render/hdr/luv.h"
 
 #include <gtest/gtest.h>
@@ -32,7 +32,7 @@ TEST(HdrLuv, FoldedMatrixIsWardsMatrixFolded) {
   }
 }
 
-// The reference says the 4-digit inverse is accurate to 3e-5; measured, the worst entry of
+// docs/renderer.md says the 4-digit inverse is accurate to 3e-5; measured, the worst entry of
 // inverse * folded - identity is 3.84e-5.
 TEST(HdrLuv, InverseMatrixIsAccurateTo4e5) {
   double worst = 0;
@@ -88,7 +88,7 @@ TEST(HdrLuv, LogLuvLuminanceErrorIsBelowHalfAStep) {
 }
 
 // PS3Luv rounds sqrt(Y) to 1/8192: |Y' - Y| / Y <= 1/(8192 sqrt Y) + (1/16384)^2 / Y, half the
-// reference's relative step 2/(8192 sqrt Y).
+// documented relative step 2/(8192 sqrt Y).
 TEST(HdrLuv, Ps3LuvLuminanceErrorIsBelowHalfAStep) {
   double worstScaled = 0, worstAbove1 = 0, worstAll = 0;
   const double lo = 1e-4, hi = 56.0;

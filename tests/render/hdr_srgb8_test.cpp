@@ -50,7 +50,7 @@ TEST(HdrSrgb8, ClampsToUnitRange) {
   EXPECT_EQ(encodeSrgb8(std::numeric_limits<float>::quiet_NaN()), 0);
 }
 
-// No bound in the reference: derived. Half a code (0.5/255) in encoded space v maps to a
+// No bound in docs/renderer.md: derived. Half a code (0.5/255) in encoded space v maps to a
 // relative linear error of ((v + 0.055 + 0.5/255)/(v + 0.055))^2.4 - 1, largest at the range's
 // low end (here 0.05, v = 0.2478).
 TEST(HdrSrgb8, RelativeErrorOnUpperRangeIsBelowHalfACode) {

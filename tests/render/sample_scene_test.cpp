@@ -1,5 +1,6 @@
-// The sample scene's camera must be DESIGN.md's parallax model exactly, its depth must be the
-// analytic planar depth of the scene, and its output must not depend on threads or overscan.
+// The sample scene's camera must be the parallax model of docs/parallax.md exactly, its depth
+// must be the analytic planar depth of the scene, and its output must not depend on threads or
+// overscan.
 #include "render/sample_scene.h"
 
 #include <gtest/gtest.h>
@@ -28,7 +29,7 @@ double focalPx(const SampleCamera& cam) {
   return 0.5 * cam.width / std::tan(0.5 * cam.fovDeg * kPi / 180);
 }
 
-// DESIGN.md: d(z) = f * b * (1/z_c - 1/z), and eye k sees x + k * d(z).
+// docs/parallax.md: d(z) = f * b * (1/z_c - 1/z), and eye k sees x + k * d(z).
 double parallaxPx(const SampleCamera& cam, double z) {
   return focalPx(cam) * cam.interaxial * (1 / cam.convergence - 1 / z);
 }
