@@ -50,7 +50,7 @@ target_compile_definitions(s3d_render_bench PRIVATE S3D_SOURCE_DIR="${PROJECT_SO
 add_executable(s3d_probe_bench bench/probe_bench.cpp)  # probe lookup modes: time and error
 target_link_libraries(s3d_probe_bench PRIVATE s3d_render benchmark::benchmark)
 target_compile_definitions(s3d_probe_bench PRIVATE S3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Issue 6: the frame's passes, shadow mask figures, split screen, post chain (build/tests/s3d_frame_bench).
+# The frame's passes, shadow mask figures, split screen, post chain (build/tests/s3d_frame_bench).
 add_executable(s3d_frame_bench bench/frame_passes_bench.cpp)
 target_link_libraries(s3d_frame_bench PRIVATE s3d_render s3d_stereo benchmark::benchmark opencv_imgproc)
 target_compile_definitions(s3d_frame_bench PRIVATE S3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

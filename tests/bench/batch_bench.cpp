@@ -1,4 +1,4 @@
-// Throughput of batch conversion (issue 3): a 1920x1080 EXR sequence (half RGBA + float Z,
+// Throughput of batch conversion: a 1920x1080 EXR sequence (half RGBA + float Z,
 // as `s3d sample` and `s3d render` write it) converted to stereo EXR by `s3d convert`,
 // against the same run with conversion off (`--flat`: both eyes are the source view, so
 // the run reads, copies and writes exactly the same bytes). Both contenders go through the
@@ -76,8 +76,8 @@ void BM_ConvertSequence(benchmark::State& state, bool flat, const char* compress
 }
 
 // zip (the default) compresses the two identical views of --flat far better than two real
-// eyes (7.0 vs 10.6 MB a frame here), which makes the baseline's writes cheaper; piz costs the
-// same on any content, so its pair isolates what the conversion itself costs.
+// eyes, which makes the baseline's writes cheaper; piz costs the same on any content, so its
+// pair isolates what the conversion itself costs.
 BENCHMARK_CAPTURE(BM_ConvertSequence, zip_flat, true, "zip")
     ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1)->Repetitions(3);
 BENCHMARK_CAPTURE(BM_ConvertSequence, zip_stereo, false, "zip")

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # A private single-node Slurm cluster (Debian 12's Slurm 22.05 + munge) for tests: its own munged,
 # slurmctld and slurmd, its own key, socket, ports, config, state and logs, all in one folder,
-# so it touches nothing under /etc or /run and can run beside a system cluster. The settings are
-# the ones shared/SLURM.md found to work on machines without systemd or cgroups, plus three that
-# let a requeued task restart within seconds: cred_expire=5, sched_interval=1, KillWait=2.
+# so it touches nothing under /etc or /run and can run beside a system cluster. The settings work
+# on machines without systemd or cgroups (docs/farm.md, "The test cluster", says why each is
+# there); three let a requeued task restart within seconds: cred_expire=5, sched_interval=1,
+# KillWait=2.
 #
 # Sourced (functions; every client call has a timeout, every wait a deadline):
 #   slurm_cluster_usable            0 if the cluster can run here (installs the packages when root
