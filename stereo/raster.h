@@ -63,7 +63,4 @@ void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuff
                      const float* src, const float* depthSrc, int channels, int srcWidth,
                      int marginPx, Filter filter, bool diagnostics, bool stream);
 
-// Nearest-pixel lookup of a single plane (the eye's depth): no mixing across depth edges.
-void sampleNearest(float* dst, const float* src, const RasterRow& row);
-
 }  // namespace s3d

@@ -4,11 +4,9 @@
 // consecutive source pixels). Public entry points are in raster.h; these take half-open
 // pixel ranges so that the fused driver can sample a row piece by piece.
 
-#include <cstddef>
-
-#if defined(__SSE2__)
 #include <immintrin.h>
-#endif
+
+#include <cstddef>
 
 #include "stereo/raster.h"
 
@@ -37,10 +35,6 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
 void zeroEmpty(float* dst, int channels, const RasterRow& row);
 
 // Orders a task's streaming stores before its rows are handed on.
-inline void endStreaming() {
-#if defined(__SSE2__)
-  _mm_sfence();
-#endif
-}
+inline void endStreaming() { _mm_sfence(); }
 
 }  // namespace s3d

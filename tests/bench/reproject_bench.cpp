@@ -5,7 +5,8 @@
 // contender allocates its outputs once, runs one untimed pass of exactly what it times (the
 // first touch of the pages, whose faults are not what it measures, and warm caches and TLBs
 // for all alike), then times passes into the same buffers, as a sequence conversion does.
-// Also the two ways of storing output rows (OutputStores) and the SSE2-only loops side by side.
+// Also the two ways of storing output rows (OutputStores), and the core at each instruction set
+// the CPU has (SSE2, AVX2, AVX-512; stereo/simd/isa.h) side by side.
 // Run: build/tests/s3d_bench   (prints ratios after the table)
 #include <benchmark/benchmark.h>
 
@@ -14,6 +15,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <string>
 
 #include <opencv2/imgproc.hpp>
 #include <tbb/blocked_range.h>
@@ -21,7 +23,7 @@
 #include <tbb/parallel_for.h>
 
 #include "stereo/reproject.h"
-#include "stereo/simd.h"
+#include "stereo/simd/isa.h"
 
 namespace {
 
@@ -98,12 +100,22 @@ void bothEyes(benchmark::State& state, const BenchFrame& f, const s3d::Reproject
   }
 }
 
-// The SSE2 loops only while it lives (what a CPU without AVX2 runs; simd.h).
-struct Sse2Only {
-  bool was = s3d::wideVectors();
-  Sse2Only() { s3d::useWideVectors(false); }
-  ~Sse2Only() { s3d::useWideVectors(was); }
+// The kernels of one instruction set while it lives (what a CPU whose widest set it is runs).
+struct AtIsa {
+  s3d::Isa was = s3d::activeIsa();
+  explicit AtIsa(s3d::Isa isa) { s3d::useIsa(isa); }
+  ~AtIsa() { s3d::useIsa(was); }
 };
+
+// Names of the per-set benchmarks: BM_StereoBothEyesAtSse2 and so on.
+const char* isaTag(s3d::Isa isa) {
+  switch (isa) {
+    case s3d::Isa::Sse2: return "Sse2";
+    case s3d::Isa::Avx2: return "Avx2";
+    case s3d::Isa::Avx512: return "Avx512";
+  }
+  return "?";
+}
 
 s3d::ReprojectSettings withStores(s3d::OutputStores stores) {
   s3d::ReprojectSettings s;
@@ -122,19 +134,9 @@ void BM_StereoBothEyesStreaming(benchmark::State& state) {
   bothEyes(state, frame(), withStores(s3d::OutputStores::Streaming));
 }
 
-// Finer: SSE2 loops only.
-void BM_StereoBothEyesSse2(benchmark::State& state) {
-  const Sse2Only sse2;
-  bothEyes(state, frame());
-}
-
 // Finer: the general path alone (no chains of one shift), to see what content that is not
 // made of fronto-parallel surfaces costs. Not one of the three contenders of the comparison.
 void BM_StereoBothEyesSlanted(benchmark::State& state) { bothEyes(state, slantedFrame()); }
-void BM_StereoBothEyesSlantedSse2(benchmark::State& state) {
-  const Sse2Only sse2;
-  bothEyes(state, slantedFrame());
-}
 
 void BM_TwoRemaps(benchmark::State& state) {
   cv::setNumThreads(int(state.range(0)));
@@ -189,11 +191,25 @@ double fastest(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::mi
 BENCHMARK(BM_StereoBothEyes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_StereoBothEyesCached)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_StereoBothEyesStreaming)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
-BENCHMARK(BM_StereoBothEyesSse2)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_StereoBothEyesSlanted)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
-BENCHMARK(BM_StereoBothEyesSlantedSse2)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_TwoRemaps)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
 BENCHMARK(BM_MemcpySameBytes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
+
+// Finer: both frames at each instruction set the CPU has (the default runs the widest).
+void registerPerIsa() {
+  for (const s3d::Isa isa : s3d::kAllIsas) {
+    if (!s3d::cpuHas(isa)) continue;
+    const std::string tag = isaTag(isa);
+    for (const bool slanted : {false, true})
+      benchmark::RegisterBenchmark(
+          ((slanted ? "BM_StereoBothEyesSlantedAt" : "BM_StereoBothEyesAt") + tag).c_str(),
+          [isa, slanted](benchmark::State& state) {
+            const AtIsa at(isa);
+            bothEyes(state, slanted ? slantedFrame() : frame());
+          })
+          ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", fastest);
+  }
+}
 
 // Remembers each run's real time so that main() can print the ratios of the same run: the
 // median when repetitions give one (also with --benchmark_report_aggregates_only, which
@@ -224,6 +240,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
+  registerPerIsa();
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   auto getFrom = [](const std::map<std::string, double>& m, const std::string& n) {
@@ -250,10 +267,20 @@ int main(int argc, char** argv) {
     if (cached > 0 && streaming > 0)
       std::printf("threads %d: cached stores %.2f ms, streaming stores %.2f ms (%.2fx)\n", t, cached,
                   streaming, streaming / cached);
-    const double wide = get("BM_StereoBothEyes" + s), sse2 = get("BM_StereoBothEyesSse2" + s);
-    if (wide > 0 && sse2 > 0)
-      std::printf("threads %d: SSE2 loops only %.2f ms = %.2fx the default (%s)\n", t, sse2,
-                  sse2 / wide, s3d::wideVectors() ? "AVX2 loops" : "no AVX2 on this CPU");
+    for (const bool slanted : {false, true}) {
+      const std::string name = slanted ? "BM_StereoBothEyesSlantedAt" : "BM_StereoBothEyesAt";
+      const double sse2 = get(name + isaTag(s3d::Isa::Sse2) + s);
+      if (sse2 <= 0) continue;
+      std::printf("threads %d, %s frame: SSE2 %.2f ms", t, slanted ? "slanted" : "bench", sse2);
+      for (const s3d::Isa isa : {s3d::Isa::Avx2, s3d::Isa::Avx512}) {
+        const double ms = get(name + isaTag(isa) + s);
+        if (ms > 0)
+          std::printf(", %s %.2f ms (%.2fx SSE2)", s3d::nameOf(isa), ms, ms / sse2);
+        else if (!s3d::cpuHas(isa))
+          std::printf(", %s: not on this CPU", s3d::nameOf(isa));
+      }
+      std::printf("\n");
+    }
   }
   const double s1 = get("BM_StereoBothEyes/1/"), s2 = get("BM_StereoBothEyes/2/");
   if (s1 > 0 && s2 > 0) std::printf("stereo scaling 1 -> 2 threads: %.2fx\n", s1 / s2);

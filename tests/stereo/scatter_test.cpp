@@ -8,6 +8,7 @@
 #include <random>
 
 #include "stereo/hole_fill.h"
+#include "stereo/implied_chains.h"
 #include "stereo/item_buffer.h"
 #include "tests/stereo/vector_widths.h"
 
@@ -62,6 +63,7 @@ void scatterRandomRows() {
       ItemBuffer it;
       clearItems(it, outW);
       scatterItems(it, d.data(), key.data(), srcW, margin, k);
+      ASSERT_EQ(validateItems(it, key, margin), "") << "trial " << trial << " k " << k;
       const std::vector<float> link = it.link, same = it.same;
       const int bins = outW + 2;
       const ItemBuffer ref = plainScatter(d, key, margin, outW, k);
@@ -123,9 +125,9 @@ void scatterRandomRows() {
   EXPECT_LT(sames, links);
 }
 
-// With the AVX2 loops (where the CPU has them) and the SSE2 ones.
+// At every vector width the CPU has.
 TEST(Scatter, PlacesWhatAPlainScatterDoesWithTheLinksThatLinkItemsComputes) {
-  test::atBothVectorWidths(scatterRandomRows);
+  test::atEveryVectorWidth(scatterRandomRows);
 }
 
 }  // namespace

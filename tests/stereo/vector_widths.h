@@ -1,21 +1,42 @@
 #pragma once
-// Runs a test body with the AVX2 loops (where the CPU has them) and with the SSE2 ones
-// (stereo/simd.h), then restores the process's choice.
+// Runs a test body at every vector width (instruction set, stereo/simd/isa.h) the CPU has, then
+// restores the process's choice. A width the CPU lacks is not tested: each says so in a line
+// of the test's output and in a test property (skipped_AVX2, skipped_AVX-512 in the XML
+// report); the dedicated VectorWidths.* tests (wide_vectors_test.cpp) skip visibly instead.
 #include <gtest/gtest.h>
 
-#include "stereo/simd.h"
+#include <cstdio>
+#include <string>
+
+#include "stereo/simd/isa.h"
 
 namespace s3d::test {
 
+// Restores the instruction set active at construction (also when an assertion ends the test).
+struct ActiveIsaRestore {
+  Isa was = activeIsa();
+  ~ActiveIsaRestore() { useIsa(was); }
+};
+
 template <class Body>
-void atBothVectorWidths(Body body) {
-  const bool wide = wideVectors();
-  for (const bool useWide : {true, false}) {
-    SCOPED_TRACE(useWide ? "wide vectors" : "SSE2");
-    useWideVectors(useWide);
+void atEveryVectorWidth(Body body) {
+  const ActiveIsaRestore restore;
+  for (const Isa isa : kAllIsas) {
+    if (!cpuHas(isa)) {
+      ::testing::Test::RecordProperty(std::string("skipped_") + nameOf(isa), "this CPU lacks it");
+      std::printf("[  NOTE    ] %s not tested: this CPU lacks it\n", nameOf(isa));
+      continue;
+    }
+    SCOPED_TRACE(nameOf(isa));
+    useIsa(isa);
     body();
   }
-  useWideVectors(wide);
+}
+
+// The former name, until implied_chain_test.cpp, its last caller, is committed renamed.
+template <class Body>
+void atBothVectorWidths(Body body) {
+  atEveryVectorWidth(body);
 }
 
 }  // namespace s3d::test
