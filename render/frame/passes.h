@@ -4,8 +4,11 @@
 // cascades and no mask; no bloom source or bloom off -> no bloom; no --truth -> no eye renders).
 // Each pass carries why it runs or why not, and its time for the frame, for `s3d render --explain`.
 //
+// One table in passes.cpp lists the passes in the order they run, each with its name, the
+// decision (from the scene and the settings alone) and the function that runs it: planPasses
+// asks every decision, renderFrame walks the table, runs what the plan lets run and times it.
 // Adding a pass (e.g. the irradiance volume lookup: "no volumes -> no volume lookups"): an
-// enumerator before Count, its name in passName, and one decision line in planPasses.
+// enumerator before Count, at its place in the order, and its entry in the table.
 
 #include <array>
 #include <string>
@@ -14,14 +17,14 @@
 
 namespace s3d {
 
-enum class Pass {
+enum class Pass {  // in the order the frame runs them
   LightmapBake,    // once per scene (or read from the cache)
   ProxyShadowMap,  // static casters for dynamic receivers, 256^2
   ShadowCascades,  // dynamic casters
-  ShadowMask,      // deferred 1/16 mask
   Rasterize,
-  ProbeLookup,     // irradiance volumes and the global probe (within shade's time)
-  Shade,
+  ShadowMask,      // deferred 1/16 mask
+  ProbeLookup,     // irradiance volumes and the global probe
+  Shade,           // with the static shadows' lookup
   Store,
   Exposure,
   MotionBlur,
@@ -50,9 +53,19 @@ struct PassPlan {
 };
 
 struct FrameSettings;
+struct RenderedFrame;
+struct SceneLighting;
+struct SceneMeshes;
+struct AdaptationState;
 
 // The plan for frames of `scene` rendered with `settings` (times zero).
 PassPlan planPasses(const Scene& scene, const FrameSettings& settings);
+
+// Runs the passes of one frame in table order into `out` (out.pose posed, its camera sized):
+// out.passes gets the plan, amended where a pass finds at run time that it has nothing to do
+// (no scene lighting prepared, no bloom source this frame), and each pass's time.
+void runFramePasses(RenderedFrame& out, const Scene& scene, const SceneMeshes& meshes, const FrameSettings& settings,
+                    AdaptationState& adaptation, const SceneLighting* lighting);
 
 // One line per pass: "  run  shadow mask            1.23 ms  2 cascades of dynamic casters" or
 // "  skip bloom                            bloom off (--bloom)".

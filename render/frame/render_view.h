@@ -48,4 +48,16 @@ struct RenderedView {
 void renderView(RenderedView& out, const Scene& scene, std::span<const DrawItem> items, const Camera& cam,
                 const ViewSettings& settings);
 
+// renderView's phases, in the order it runs them (the frame's pass table runs them one by one
+// for the center view). Each fills its part of out.times.
+// rasterizeView starts the view (its times restart) and throws as renderView does;
+// shadowMaskView needs settings.shadowing with cascades; probeLookupView needs settings.probes;
+// shadeView combines the shadows (with settings.shadowing) and shades; storeView pre-exposes
+// and stores through settings.format.
+void rasterizeView(RenderedView& out, std::span<const DrawItem> items, const Camera& cam, const ViewSettings& settings);
+void shadowMaskView(RenderedView& out, const ViewSettings& settings);
+void probeLookupView(RenderedView& out, const Scene& scene, const Camera& cam, const ViewSettings& settings);
+void shadeView(RenderedView& out, const Scene& scene, const Camera& cam, const ViewSettings& settings);
+void storeView(RenderedView& out, const ViewSettings& settings);
+
 }  // namespace s3d

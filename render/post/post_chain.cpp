@@ -31,6 +31,18 @@ float srgbEncode(float v) {
 
 }  // namespace
 
+void toneMapToSrgb(cv::Mat& img, ToneCurve curve) {
+  tbb::parallel_for(0, img.rows, [&](int y) {
+    float* p = img.ptr<float>(y);
+    for (int x = 0; x < img.cols * 3; ++x) {
+      const float v = p[x];
+      const float mapped = curve == ToneCurve::Reinhard ? (v > 0 ? (std::isinf(v) ? 1.0f : v / (1.0f + v)) : 0.0f)
+                                                        : float(toneMap(v, curve));
+      p[x] = srgbEncode(mapped);  // NaN -> 0
+    }
+  });
+}
+
 void runPostChain(PostResult& out, PostScratch& m, const cv::Mat& buffer, double bufferExposure,
                   const cv::Mat* velocity, const PostSettings& s) {
   cv::Mat display = std::move(out.display);  // keeps its pages
@@ -50,15 +62,7 @@ void runPostChain(PostResult& out, PostScratch& m, const cv::Mat& buffer, double
   }
   t = Clock::now();
   cv::Mat& img = m.exposed;  // tone mapped and sRGB-encoded in place
-  tbb::parallel_for(0, img.rows, [&](int y) {
-    float* p = img.ptr<float>(y);
-    for (int x = 0; x < img.cols * 3; ++x) {
-      const float v = p[x];
-      const float mapped = s.curve == ToneCurve::Reinhard ? (v > 0 ? (std::isinf(v) ? 1.0f : v / (1.0f + v)) : 0.0f)
-                                                          : float(toneMap(v, s.curve));
-      p[x] = srgbEncode(mapped);  // NaN -> 0
-    }
-  });
+  toneMapToSrgb(img, s.curve);
   out.toneMapMs = msSince(t);
   if (s.grade) {
     t = Clock::now();

@@ -34,15 +34,19 @@ struct PostScratch {
   MlaaScratch mlaa;
 };
 
+// The chain's tone map and sRGB encode, in place on an exposed CV_32FC3 image (NaN -> 0).
+void toneMapToSrgb(cv::Mat& img, ToneCurve curve);
+
 struct PostResult {
   cv::Mat display;  // CV_8UC3, RGB order, sRGB (reused from call to call)
-  double motionBlurMs = 0, bloomMs = 0, toneMapMs = 0, gradeMs = 0, mlaaMs = 0;
+  double motionBlurMs = 0, bloomMs = 0, toneMapMs = 0, gradeMs = 0, mlaaMs = 0;  // runPostChain's (a frame's are in its pass plan)
   bool bloomHadSource = false;
   long long mlaaPixels = 0;
 };
 
 // `buffer` (CV_32FC3, s * radiance, the shown columns), `bufferExposure` = k / s > 0,
-// `velocity` CV_32FC2 of buffer's size or null (no motion blur then).
+// `velocity` CV_32FC2 of buffer's size or null (no motion blur then). A rendered frame runs
+// the same steps one by one from its pass table (render/frame/passes.cpp).
 void runPostChain(PostResult& out, PostScratch& scratch, const cv::Mat& buffer, double bufferExposure,
                   const cv::Mat* velocity, const PostSettings& s);
 

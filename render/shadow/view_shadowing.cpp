@@ -2,8 +2,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <cassert>
 #include <chrono>
-
 
 namespace s3d {
 namespace {
@@ -13,33 +13,39 @@ double msSince(Clock::time_point t) { return std::chrono::duration<double, std::
 
 }  // namespace
 
-void shadowView(ViewShadowing& out, const GBuffer& g, const FrameShadowing& f) {
+void viewShadowMask(ViewShadowing& out, const GBuffer& g, const FrameShadowing& f) {
+  assert(f.cascades);
   out.stats = {};
-  out.maskMs = out.staticMs = 0;
+  const auto t = Clock::now();
+  if (f.fullResolutionMask) {
+    fullResolutionShadowMask(out.mask, g, *f.cascades);
+    out.edgePixels.create(g.depth.size(), CV_8U);
+    out.edgePixels.setTo(1);
+    out.stats.pixels = out.stats.reevaluatedPixels = (long long)g.depth.total();
+  } else {
+    out.stats = deferredShadowMask(out.mask, out.edgePixels, out.maskScratch, g, *f.cascades, f.mask);
+  }
+  out.maskMs = msSince(t);
+}
+
+void viewSunVisibility(ViewShadowing& out, const GBuffer& g, const FrameShadowing& f) {
+  out.staticMs = 0;
+  if (!f.cascades) {  // no mask this frame
+    out.stats = {};
+    out.maskMs = 0;
+  }
   const bool haveStatic = f.proxyMap || f.lightmap;
   if (!f.cascades && !haveStatic) {
     out.sunVisibility.release();
     out.bounce.release();
     return;
   }
-  auto t = Clock::now();
-  if (f.cascades) {
-    if (f.fullResolutionMask) {
-      fullResolutionShadowMask(out.mask, g, *f.cascades);
-      out.edgePixels.create(g.depth.size(), CV_8U);
-      out.edgePixels.setTo(1);
-      out.stats.pixels = out.stats.reevaluatedPixels = (long long)g.depth.total();
-    } else {
-      out.stats = deferredShadowMask(out.mask, out.edgePixels, out.maskScratch, g, *f.cascades, f.mask);
-    }
-    out.maskMs = msSince(t);
-  }
   if (!haveStatic) {
     out.sunVisibility = out.mask;  // shares the plane: the mask is the visibility
     out.bounce.release();
     return;
   }
-  t = Clock::now();
+  const auto t = Clock::now();
   if (out.sunVisibility.data == out.mask.data) out.sunVisibility.release();  // was shared with the mask
   out.sunVisibility.create(g.depth.size(), CV_32F);
   if (f.lightmap) {

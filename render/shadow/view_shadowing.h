@@ -35,7 +35,12 @@ struct ViewShadowing {
   double maskMs = 0, staticMs = 0;
 };
 
-// Fills `out` for the G-buffer g. Rows in parallel; identical for any thread count.
-void shadowView(ViewShadowing& out, const GBuffer& g, const FrameShadowing& f);
+// The two steps of a view's shadowing, in this order, for the G-buffer g. Rows in parallel;
+// identical for any thread count.
+// viewShadowMask: the dynamic casters' mask, edge pixels and stats (f.cascades required).
+// viewSunVisibility: the mask combined with the static shadows (lightmap on static receivers,
+// proxy map on dynamic ones) into sunVisibility, and the lightmap's bounce.
+void viewShadowMask(ViewShadowing& out, const GBuffer& g, const FrameShadowing& f);
+void viewSunVisibility(ViewShadowing& out, const GBuffer& g, const FrameShadowing& f);
 
 }  // namespace s3d
