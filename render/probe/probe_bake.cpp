@@ -39,24 +39,21 @@ std::array<Sh9, 2> probeIrradiance(const Sh9& radiance, const Scene& scene, cons
   return out;
 }
 
-ProbeField bakeProbeField(const Scene& scene, const SceneMeshes& meshes, BakeStats* stats) {
-  assert(scene.probes.enabled);
-  const auto start = std::chrono::steady_clock::now();
-  const ProbeScene& ps = scene.probes;
-  const std::vector<DrawItem> items = staticDrawItems(scene, meshes);
-  CaptureSettings cs;
-  cs.faceSize = ps.faceSize;
-  cs.farZ = scene.camera.farZ;
+namespace {
 
-  // Every capture of the bake in one list: the global probe (if captured), the probes of each
-  // volume, then each volume's environment (at its center).
-  struct Job {
-    cv::Vec3d position;
-    int volume;  // -1: global
-    std::size_t probe;
-    bool environment;
-  };
-  std::vector<Job> jobs;
+// One capture of the bake: the global probe (volume -1), a probe of a volume, or a volume's
+// environment (at its center).
+struct CaptureJob {
+  cv::Vec3d position;
+  int volume;  // -1: global
+  std::size_t probe;
+  bool environment;
+};
+
+// Every capture of the bake in one list: the global probe (if captured), the probes of each
+// volume, then each volume's environment.
+std::vector<CaptureJob> captureJobs(const ProbeScene& ps) {
+  std::vector<CaptureJob> jobs;
   if (ps.globalCaptured) jobs.push_back({ps.globalPosition, -1, 0, false});
   for (std::size_t v = 0; v < ps.volumes.size(); ++v) {
     const ProbeVolumeDesc& d = ps.volumes[v];
@@ -65,7 +62,13 @@ ProbeField bakeProbeField(const Scene& scene, const SceneMeshes& meshes, BakeSta
         for (int x = 0; x < d.probes[0]; ++x) jobs.push_back({probePosition(d, x, y, z), int(v), probeIndex(d, x, y, z), false});
     if (d.environment && d.environmentOf == v) jobs.push_back({d.center, int(v), 0, true});
   }
+  return jobs;
+}
 
+// The field before the captures: every probe valid and sunlit, the global probe from the sky
+// model when the scene does not capture it.
+ProbeField emptyField(const Scene& scene) {
+  const ProbeScene& ps = scene.probes;
   ProbeField field;
   field.volumes = ps.volumes;
   field.baked.resize(ps.volumes.size());
@@ -81,41 +84,67 @@ ProbeField bakeProbeField(const Scene& scene, const SceneMeshes& meshes, BakeSta
     skyCubemap(sky, scene.sky, ps.faceSize);
     field.global = probeIrradiance(projectCubemap(sky), scene, nullptr, 1);
   }
+  return field;
+}
 
-  tbb::enumerable_thread_specific<CaptureScratch> scratch;
-  tbb::enumerable_thread_specific<ProbeCapture> captures;
-  auto runJob = [&](const Job& job) {
-    ProbeCapture& cap = captures.local();
-    captureProbe(cap, scratch.local(), scene, items, job.position, cs);
-    if (job.volume < 0) {
-      field.global = probeIrradiance(projectCubemap(cap.radiance), scene, nullptr, cap.sunVisibility);
-      return;
-    }
-    if (job.environment) {
-      field.environments[size_t(job.volume)] = cap.radiance;
-      for (cv::Mat& f : field.environments[size_t(job.volume)].faces) f = f.clone();
-      return;
-    }
-    const ProbeVolumeDesc& d = ps.volumes[size_t(job.volume)];
-    BakedVolume& b = field.baked[size_t(job.volume)];
-    const std::array<Sh9, 2> e = probeIrradiance(projectCubemap(cap.radiance), scene, &d, cap.sunVisibility);
-    b.sh[0][job.probe] = e[0];
-    b.sh[1][job.probe] = e[1];
-    b.valid[job.probe] = cap.backFaceShare <= ps.invalidBackFaceShare;
-    b.sunVisibility[job.probe] = float(cap.sunVisibility);
-  };
-  tbb::parallel_for(std::size_t(0), jobs.size(), [&](std::size_t j) {
-    // Isolated: while the capture's own parallel loops wait, this thread must not start another
-    // job on the same thread-local scratch.
-    tbb::this_task_arena::isolate([&] { runJob(jobs[j]); });
-  });
+// Stores one capture where its job says (each job writes its own slot).
+void storeCapture(ProbeField& field, const CaptureJob& job, const ProbeCapture& cap, const Scene& scene) {
+  const ProbeScene& ps = scene.probes;
+  if (job.volume < 0) {
+    field.global = probeIrradiance(projectCubemap(cap.radiance), scene, nullptr, cap.sunVisibility);
+    return;
+  }
+  if (job.environment) {
+    field.environments[size_t(job.volume)] = cap.radiance;
+    for (cv::Mat& f : field.environments[size_t(job.volume)].faces) f = f.clone();
+    return;
+  }
+  const ProbeVolumeDesc& d = ps.volumes[size_t(job.volume)];
+  BakedVolume& b = field.baked[size_t(job.volume)];
+  const std::array<Sh9, 2> e = probeIrradiance(projectCubemap(cap.radiance), scene, &d, cap.sunVisibility);
+  b.sh[0][job.probe] = e[0];
+  b.sh[1][job.probe] = e[1];
+  b.valid[job.probe] = cap.backFaceShare <= ps.invalidBackFaceShare;
+  b.sunVisibility[job.probe] = float(cap.sunVisibility);
+}
 
+// Replaces the invalid probes of every volume from their valid neighbours; returns how many there were.
+std::size_t fillInvalid(ProbeField& field, const ProbeScene& ps) {
   std::size_t invalid = 0;
   for (std::size_t v = 0; v < ps.volumes.size(); ++v) {
     BakedVolume& b = field.baked[v];
     for (std::uint8_t ok : b.valid) invalid += !ok;
     for (int s = 0; s < 2; ++s) fillInvalidProbes(b.sh[size_t(s)], b.valid, ps.volumes[v], field.global[size_t(s)]);
   }
+  return invalid;
+}
+
+}  // namespace
+
+ProbeField bakeProbeField(const Scene& scene, const SceneMeshes& meshes, BakeStats* stats) {
+  assert(scene.probes.enabled);
+  const auto start = std::chrono::steady_clock::now();
+  const ProbeScene& ps = scene.probes;
+  const std::vector<DrawItem> items = staticDrawItems(scene, meshes);
+  CaptureSettings cs;
+  cs.faceSize = ps.faceSize;
+  cs.farZ = scene.camera.farZ;
+  const std::vector<CaptureJob> jobs = captureJobs(ps);
+  ProbeField field = emptyField(scene);
+
+  tbb::enumerable_thread_specific<CaptureScratch> scratch;
+  tbb::enumerable_thread_specific<ProbeCapture> captures;
+  tbb::parallel_for(std::size_t(0), jobs.size(), [&](std::size_t j) {
+    // Isolated: while the capture's own parallel loops wait, this thread must not start another
+    // job on the same thread-local scratch.
+    tbb::this_task_arena::isolate([&] {
+      ProbeCapture& cap = captures.local();
+      captureProbe(cap, scratch.local(), scene, items, jobs[j].position, cs);
+      storeCapture(field, jobs[j], cap, scene);
+    });
+  });
+
+  const std::size_t invalid = fillInvalid(field, ps);
   if (stats) {
     stats->captured = jobs.size();
     stats->invalid = invalid;

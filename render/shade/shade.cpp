@@ -39,7 +39,7 @@ cv::Vec3f rayDirection(const RayFrame& r, int px, int py) {
 }
 
 // x^n for a non-negative integer n by squaring: the Blinn-Phong exponents of a scene are
-// integers in practice, and this is a handful of multiplies against powf's ~50 instructions.
+// integers in practice, and a few multiplies cost far less than powf.
 inline float powInt(float x, unsigned n) {
   float r = 1;
   for (; n; n >>= 1, x *= x)
@@ -48,7 +48,7 @@ inline float powInt(float x, unsigned n) {
 }
 
 // The pixel loop's 3-vectors: plain floats, layout-compatible with cv::Vec3f rows (cv::Vec's
-// generic Matx arithmetic cost about 100 instructions a pixel here).
+// generic Matx arithmetic does not compile to straight-line float code).
 struct V3 {
   float x, y, z;
 };
@@ -78,92 +78,140 @@ std::vector<MaterialConsts> materialConsts(const Scene& scene) {
   return out;
 }
 
+// What the pixel loop reads, computed once per frame.
+struct ShadeConsts {
+  std::vector<MaterialConsts> materials;
+  V3 eye, toSun, sunE;  // sunE: irradiance facing the sun
+  float invF, invPi;
+  // The sky's radiance along a unit direction d is skyBase + skySlope * clamp(d.z, 0, 1)
+  // (skyRadiance, sky.h); its irradiance on a normal n is skyIrradiance, inlined in shadeSurface
+  // with the same terms: pi * I * (up * (horizon + (zenith - horizon) * max(n.z, 0)) + (1 - up) * horizon / 4).
+  V3 skyBase, skySlope;
+  float piI;
+  V3 horizon, skyDelta, ground;
+  // Sky rays in float: d = forward + x * right + y * up; the sky needs only d.z / |d|.
+  V3 rayRight, rayUp, rayForward;
+  float rayX0, rayY0;
+};
+
+ShadeConsts shadeConsts(const Camera& cam, const Scene& scene) {
+  const RayFrame rays = rayFrame(cam);
+  const SkyLight& sky = scene.sky;
+  ShadeConsts k;
+  k.materials = materialConsts(scene);
+  k.eye = v3(cv::Vec3f(eyePosition(cam)));
+  k.toSun = v3(cv::Vec3f(cv::normalize(scene.sun.direction)));
+  k.sunE = v3(scene.sun.color * scene.sun.intensity);
+  k.invF = float(1.0 / rays.f);
+  k.invPi = float(1.0 / CV_PI);
+  k.skyBase = v3(sky.horizon * sky.intensity);
+  k.skySlope = v3((sky.zenith - sky.horizon) * sky.intensity);
+  k.piI = float(CV_PI) * sky.intensity;
+  k.horizon = v3(sky.horizon);
+  k.skyDelta = v3(sky.zenith - sky.horizon);
+  k.ground = v3(0.25f * sky.horizon);
+  k.rayRight = v3(cv::Vec3f(rays.right));
+  k.rayUp = v3(cv::Vec3f(rays.up));
+  k.rayForward = v3(cv::Vec3f(rays.forward));
+  k.rayX0 = float((0.5 - rays.cx - rays.shiftPx) / rays.f);
+  k.rayY0 = float(-(0.5 - rays.cy) / rays.f);
+  return k;
+}
+
+// One row of the G-buffer, the lighting planes (null where absent) and the output.
+struct ShadeRow {
+  const float* depth;
+  const V3 *normal, *position;
+  const cv::Vec2f* uv;
+  const int *object, *material;
+  V3* out;
+  const V3* probeIrr;
+  const float* probeSun;
+  const V3* probeRefl;
+  const float* sunVis;
+  const V3* extraE;
+};
+
+ShadeRow shadeRow(cv::Mat& radiance, const GBuffer& g, const ShadeLighting& lighting, int y) {
+  const ProbeLighting* probes = lighting.probes;
+  return {g.depth.ptr<float>(y),
+          g.normal.ptr<V3>(y),
+          g.position.ptr<V3>(y),
+          g.uv.ptr<cv::Vec2f>(y),
+          g.objectId.ptr<int>(y),
+          g.materialId.ptr<int>(y),
+          radiance.ptr<V3>(y),
+          probes ? probes->irradiance.ptr<V3>(y) : nullptr,
+          probes ? probes->sunWeight.ptr<float>(y) : nullptr,
+          probes ? probes->reflection.ptr<V3>(y) : nullptr,
+          lighting.sunVisibility ? lighting.sunVisibility->ptr<float>(y) : nullptr,
+          lighting.irradiance ? lighting.irradiance->ptr<V3>(y) : nullptr};
+}
+
+// The radiance leaving surface pixel x of a row towards the eye: albedo (textured by the
+// pixel's footprint) times sun, sky or probe irradiance, Blinn-Phong highlight, mirror term, emission.
+inline V3 shadeSurface(const ShadeConsts& k, const ShadeRow& row, int x) {
+  assert(size_t(row.material[x]) < k.materials.size());
+  const MaterialConsts& mc = k.materials[size_t(row.material[x])];
+  const Material& m = *mc.m;
+  const V3 n = row.normal[x];
+  const V3 e = k.eye - row.position[x];
+  const float eyeDist = std::sqrt(dot(e, e));
+  V3 albedo = mc.colorA;
+  if (mc.textured) {
+    // The pixel's footprint on the surface: z/f wide facing the camera, stretched at
+    // grazing angles (capped at cos 0.2 so a surface seen edge-on is not blurred to its average).
+    // cos = |n.e| / |e|, so z / (f cos) = z |e| / (f |n.e|): one division.
+    const float footprint = row.depth[x] * k.invF * eyeDist / std::max(std::abs(dot(n, e)), 0.2f * eyeDist);
+    const float t = textureMix(m.albedo, row.uv[x], footprint);
+    albedo = (1 - t) * mc.colorA + t * mc.colorB;  // albedoAt
+  }
+  const float nDotL = std::max(dot(n, k.toSun), 0.0f) * (row.sunVis ? row.sunVis[x] : 1.0f);  // shadowed sun
+  const float up = std::clamp(0.5f + 0.5f * n.z, 0.0f, 1.0f);
+  const V3 skyE = k.piI * (up * (k.horizon + std::max(n.z, 0.0f) * k.skyDelta) + (1.0f - up) * k.ground);
+  const V3 irr = row.probeIrr ? (row.probeSun[x] * nDotL) * k.sunE + row.probeIrr[x]
+                 : row.extraE ? nDotL * k.sunE + skyE + row.extraE[x]
+                              : nDotL * k.sunE + skyE;
+  V3 c{albedo.x * irr.x * k.invPi, albedo.y * irr.y * k.invPi, albedo.z * irr.z * k.invPi};
+  if (mc.specular || mc.reflective) {
+    const V3 toEye = (1.0f / eyeDist) * e;
+    if (mc.specular && nDotL > 0) {
+      const V3 hv = k.toSun + toEye;
+      // (toEye = -toSun would make hv zero: no highlight rather than 0 / 0.)
+      const float nDotH = std::max(dot(n, hv), 0.0f) / std::max(std::sqrt(dot(hv, hv)), 1e-20f);
+      const float s = mc.powN ? powInt(nDotH, mc.powN) : std::pow(nDotH, m.shininess);
+      c = c + (m.specular * s * nDotL) * k.sunE;
+    }
+    if (mc.reflective) {
+      const float rz = 2.0f * dot(n, toEye) * n.z - toEye.z;  // the mirror ray's z: all the sky needs
+      const V3 env = row.probeRefl ? row.probeRefl[x] : k.skyBase + std::clamp(rz, 0.0f, 1.0f) * k.skySlope;
+      c = (1.0f - m.reflective) * c + m.reflective * env;
+    }
+  }
+  return c + mc.emissive;
+}
+
 }  // namespace
 
 cv::Vec3f pixelRayDirection(const Camera& cam, int px, int py) { return rayDirection(rayFrame(cam), px, py); }
 
 void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Scene& scene, const ShadeLighting& lighting) {
-  const ProbeLighting* probes = lighting.probes;
   radiance.create(g.depth.size(), CV_32FC3);
-  const RayFrame rays = rayFrame(cam);
-  const std::vector<MaterialConsts> materials = materialConsts(scene);
-  const V3 eye = v3(cv::Vec3f(eyePosition(cam)));
-  const V3 toSun = v3(cv::Vec3f(cv::normalize(scene.sun.direction)));
-  const V3 sunE = v3(scene.sun.color * scene.sun.intensity);  // irradiance facing the sun
-  const float invF = float(1.0 / rays.f);
-  const float invPi = float(1.0 / CV_PI);
-  // The sky's radiance along a unit direction d is skyBase + skySlope * clamp(d.z, 0, 1)
-  // (skyRadiance, sky.h); its irradiance on a normal n is skyIrradiance, inlined below with
-  // the same terms: pi * I * (up * (horizon + (zenith - horizon) * max(n.z, 0)) + (1 - up) * horizon / 4).
-  const SkyLight& sky = scene.sky;
-  const V3 skyBase = v3(sky.horizon * sky.intensity), skySlope = v3((sky.zenith - sky.horizon) * sky.intensity);
-  const float piI = float(CV_PI) * sky.intensity;
-  const V3 horizon = v3(sky.horizon), skyDelta = v3(sky.zenith - sky.horizon), ground = v3(0.25f * sky.horizon);
-  // Sky rays in float: d = forward + x * right + y * up; the sky needs only d.z / |d|.
-  const V3 rayRight = v3(cv::Vec3f(rays.right)), rayUp = v3(cv::Vec3f(rays.up)), rayForward = v3(cv::Vec3f(rays.forward));
-  const float rayX0 = float((0.5 - rays.cx - rays.shiftPx) / rays.f), rayY0 = float(-(0.5 - rays.cy) / rays.f);
+  const ShadeConsts k = shadeConsts(cam, scene);
   const TileGrid grid = makeTileGrid(g.depth.size(), 64, 32);
   parallelForTiles(grid, [&](int, const cv::Rect& tile) {
     for (int y = tile.y; y < tile.y + tile.height; ++y) {
-      const float* depth = g.depth.ptr<float>(y);
-      const V3* normal = g.normal.ptr<V3>(y);
-      const V3* position = g.position.ptr<V3>(y);
-      const cv::Vec2f* uv = g.uv.ptr<cv::Vec2f>(y);
-      const int* object = g.objectId.ptr<int>(y);
-      const int* material = g.materialId.ptr<int>(y);
-      V3* out = radiance.ptr<V3>(y);
-      const V3* probeIrr = probes ? probes->irradiance.ptr<V3>(y) : nullptr;
-      const float* probeSun = probes ? probes->sunWeight.ptr<float>(y) : nullptr;
-      const V3* probeRefl = probes ? probes->reflection.ptr<V3>(y) : nullptr;
-      const float* sunVis = lighting.sunVisibility ? lighting.sunVisibility->ptr<float>(y) : nullptr;
-      const V3* extraE = lighting.irradiance ? lighting.irradiance->ptr<V3>(y) : nullptr;
+      const ShadeRow row = shadeRow(radiance, g, lighting, y);
       // Per row, not per tile: a pixel's value must not depend on where its tile starts.
-      const V3 rowRay = rayForward + (rayY0 - float(y) * invF) * rayUp;
+      const V3 rowRay = k.rayForward + (k.rayY0 - float(y) * k.invF) * k.rayUp;
       for (int x = tile.x; x < tile.x + tile.width; ++x) {
-        if (object[x] == 0) {
-          const V3 d = rowRay + (rayX0 + float(x) * invF) * rayRight;
+        if (row.object[x] == 0) {
+          const V3 d = rowRay + (k.rayX0 + float(x) * k.invF) * k.rayRight;
           const float t = std::clamp(d.z / std::sqrt(dot(d, d)), 0.0f, 1.0f);
-          out[x] = skyBase + t * skySlope;
+          row.out[x] = k.skyBase + t * k.skySlope;
           continue;
         }
-        assert(size_t(material[x]) < materials.size());
-        const MaterialConsts& mc = materials[size_t(material[x])];
-        const Material& m = *mc.m;
-        const V3 n = normal[x];
-        const V3 e = eye - position[x];
-        const float eyeDist = std::sqrt(dot(e, e));
-        V3 albedo = mc.colorA;
-        if (mc.textured) {
-          // The pixel's footprint on the surface: z/f wide facing the camera, stretched at
-          // grazing angles (capped at cos 0.2 so a surface seen edge-on is not blurred to its average).
-          // cos = |n.e| / |e|, so z / (f cos) = z |e| / (f |n.e|): one division.
-          const float footprint = depth[x] * invF * eyeDist / std::max(std::abs(dot(n, e)), 0.2f * eyeDist);
-          const float t = textureMix(m.albedo, uv[x], footprint);
-          albedo = (1 - t) * mc.colorA + t * mc.colorB;  // albedoAt
-        }
-        const float nDotL = std::max(dot(n, toSun), 0.0f) * (sunVis ? sunVis[x] : 1.0f);  // shadowed sun
-        const float up = std::clamp(0.5f + 0.5f * n.z, 0.0f, 1.0f);
-        const V3 skyE = piI * (up * (horizon + std::max(n.z, 0.0f) * skyDelta) + (1.0f - up) * ground);
-        const V3 irr = probeIrr ? (probeSun[x] * nDotL) * sunE + probeIrr[x]
-                       : extraE ? nDotL * sunE + skyE + extraE[x]
-                                : nDotL * sunE + skyE;
-        V3 c{albedo.x * irr.x * invPi, albedo.y * irr.y * invPi, albedo.z * irr.z * invPi};
-        if (mc.specular || mc.reflective) {
-          const V3 toEye = (1.0f / eyeDist) * e;
-          if (mc.specular && nDotL > 0) {
-            const V3 hv = toSun + toEye;
-            // (toEye = -toSun would make hv zero: no highlight rather than 0 / 0.)
-            const float nDotH = std::max(dot(n, hv), 0.0f) / std::max(std::sqrt(dot(hv, hv)), 1e-20f);
-            const float s = mc.powN ? powInt(nDotH, mc.powN) : std::pow(nDotH, m.shininess);
-            c = c + (m.specular * s * nDotL) * sunE;
-          }
-          if (mc.reflective) {
-            const float rz = 2.0f * dot(n, toEye) * n.z - toEye.z;  // the mirror ray's z: all the sky needs
-            const V3 env = probeRefl ? probeRefl[x] : skyBase + std::clamp(rz, 0.0f, 1.0f) * skySlope;
-            c = (1.0f - m.reflective) * c + m.reflective * env;
-          }
-        }
-        out[x] = c + mc.emissive;
+        row.out[x] = shadeSurface(k, row, x);
       }
     }
   });

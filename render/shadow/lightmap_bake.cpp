@@ -6,11 +6,20 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <variant>
 
 namespace s3d {
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();  // the empty bounds' start
+constexpr double kCasterMarginM = 1.0;  // around the casters in the bake map: PCF taps at their outline stay inside it
+// The ground's sun visibility for the bounce: the center and kGroundRing points within kGroundRadiusM
+// (lightmap.h: the lower hemisphere seen as a uniformly lit diffuse plane).
+constexpr int kGroundRing = 8;
+constexpr float kGroundRadiusM = 3.0f;
+constexpr double kMinUvArea = 1e-12;  // twice the uv area, m^2: below it a triangle is degenerate in uv
 
 bool isGround(const Primitive& p) { return std::holds_alternative<PlanePrim>(p) || std::holds_alternative<RibbonPrim>(p); }
 
@@ -52,7 +61,7 @@ struct ChartTri {
 struct ChartBuild {
   LightmapChart chart;
   std::vector<ChartTri> tris;
-  float uMin = 1e30f, vMin = 1e30f, uMax = -1e30f, vMax = -1e30f;
+  float uMin = float(kInf), vMin = float(kInf), uMax = -float(kInf), vMax = -float(kInf);
   std::vector<cv::Vec3f> position, normal;  // per texel, for the bake
 };
 
@@ -71,7 +80,7 @@ void rasterizeChart(ChartBuild& cb) {
     const std::uint32_t i0 = m.indices[t.first], i1 = m.indices[t.first + 1], i2 = m.indices[t.first + 2];
     const cv::Vec2f a = m.uvs[i0], b = m.uvs[i1], d = m.uvs[i2];
     const double area = uvEdge(a, b, d[0], d[1]);
-    if (!(std::abs(area) > 1e-12)) continue;
+    if (!(std::abs(area) > kMinUvArea)) continue;
     const float lo0 = std::min({a[0], b[0], d[0]}), hi0 = std::max({a[0], b[0], d[0]});
     const float lo1 = std::min({a[1], b[1], d[1]}), hi1 = std::max({a[1], b[1], d[1]});
     const int x0 = std::max(0, int(std::ceil((lo0 - c.u0) / c.texelM - 0.5)));
@@ -120,6 +129,165 @@ void fnv(std::uint64_t& h, const void* data, std::size_t n) {
 template <class T>
 void fnvValue(std::uint64_t& h, const T& v) { fnv(h, &v, sizeof v); }
 
+// The static instances in world space, the casters among them (everything but planes and
+// ribbons) and the ground's area-weighted albedo and lowest height.
+struct StaticScene {
+  std::vector<WorldMesh> world;
+  std::vector<DrawItem> casters;
+  double groundArea = 0;
+  double groundZ = 0;  // metres; 0 without ground (then unused: no bounce)
+  cv::Vec3d groundAlbedo{0, 0, 0};
+};
+
+StaticScene staticScene(const Scene& scene, const SceneMeshes& meshes) {
+  StaticScene st;
+  double groundZ = kInf;
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const SceneInstance& inst = scene.instances[i];
+    if (inst.dynamic) continue;
+    const Mesh& mesh = meshes.meshes[meshes.instanceMesh[i]];
+    const cv::Matx44d m = instanceToWorld(scene, meshes, i, 0.0);
+    st.world.push_back(toWorld(mesh, m, int(i) + 1));
+    if (!isGround(inst.primitive)) {
+      DrawItem d;
+      d.mesh = &mesh;
+      d.modelToWorld = m;
+      st.casters.push_back(d);
+      continue;
+    }
+    const WorldMesh& w = st.world.back();
+    double area = 0;
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+      const cv::Vec3d a = w.positions[mesh.indices[t]], b = w.positions[mesh.indices[t + 1]], c = w.positions[mesh.indices[t + 2]];
+      area += 0.5 * cv::norm((b - a).cross(c - a));
+    }
+    for (const cv::Vec3d& p : w.positions) groundZ = std::min(groundZ, p[2]);
+    const ProceduralTexture& tex = scene.materials[inst.materialIndex].albedo;
+    st.groundAlbedo += area * 0.5 * cv::Vec3d(tex.colorA + tex.colorB);
+    st.groundArea += area;
+  }
+  if (st.groundArea > 0) st.groundAlbedo /= st.groundArea;
+  if (groundZ != kInf) st.groundZ = groundZ;
+  return st;
+}
+
+// The static casters' map, fitted to their light-space bounds with a margin of
+// kCasterMarginM; `have` false (and no map) without casters.
+struct CasterMap {
+  ShadowMap map;
+  bool have = false;
+};
+
+CasterMap casterMap(const std::vector<DrawItem>& casters, const LightBasis& basis, const LightmapSettings& s) {
+  CasterMap out;
+  double lo[2] = {kInf, kInf}, hi[2] = {-kInf, -kInf};
+  for (const DrawItem& d : casters)
+    for (const cv::Vec3f& q : d.mesh->positions) {
+      const cv::Vec3d p = apply(d.modelToWorld, q);
+      const double u = p.dot(basis.right), v = p.dot(basis.up);
+      lo[0] = std::min(lo[0], u), hi[0] = std::max(hi[0], u);
+      lo[1] = std::min(lo[1], v), hi[1] = std::max(hi[1], v);
+      out.have = true;
+    }
+  if (!out.have) return out;
+  const double cu = 0.5 * (lo[0] + hi[0]), cv_ = 0.5 * (lo[1] + hi[1]);
+  const double radius = 0.5 * std::max(hi[0] - lo[0], hi[1] - lo[1]) + kCasterMarginM;
+  fitShadowMap(out.map, basis, cu * basis.right + cv_ * basis.up, radius, s.bakeShadowResolution);
+  renderShadowMap(out.map, casters);
+  return out;
+}
+
+// Charts: (object, axis) -> the triangles with a vertex normal on that axis, and their uv bounds.
+std::map<std::pair<int, int>, ChartBuild> chartBuilds(const std::vector<WorldMesh>& world) {
+  std::map<std::pair<int, int>, ChartBuild> builds;
+  for (const WorldMesh& w : world) {
+    const Mesh& m = *w.mesh;
+    for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+      bool axes[6] = {};
+      for (int k = 0; k < 3; ++k) axes[normalAxis(w.normals[m.indices[t + k]])] = true;
+      for (int a = 0; a < 6; ++a) {
+        if (!axes[a]) continue;
+        ChartBuild& cb = builds[{w.objectId, a}];
+        cb.tris.push_back({&w, t});
+        for (int k = 0; k < 3; ++k) {
+          const cv::Vec2f uv = m.uvs[m.indices[t + k]];
+          cb.uMin = std::min(cb.uMin, uv[0]), cb.uMax = std::max(cb.uMax, uv[0]);
+          cb.vMin = std::min(cb.vMin, uv[1]), cb.vMax = std::max(cb.vMax, uv[1]);
+        }
+      }
+    }
+  }
+  return builds;
+}
+
+// Each chart's texel size (larger past maxTexelsPerChart) and extent, with a border of one texel
+// on every side; the charts in key order.
+std::vector<ChartBuild*> sizeCharts(std::map<std::pair<int, int>, ChartBuild>& builds, const LightmapSettings& s) {
+  std::vector<ChartBuild*> order;
+  for (auto& [id, cb] : builds) {
+    LightmapChart& c = cb.chart;
+    c.objectId = id.first;
+    c.axis = id.second;
+    const double du = double(cb.uMax) - cb.uMin, dv = double(cb.vMax) - cb.vMin;
+    double t = s.texelM;
+    const double texels = (du / t + 2) * (dv / t + 2);
+    if (texels > s.maxTexelsPerChart) t *= std::sqrt(texels / s.maxTexelsPerChart);
+    c.texelM = float(t);
+    c.u0 = float(cb.uMin - t);
+    c.v0 = float(cb.vMin - t);
+    c.width = std::max(1, int(std::ceil(du / t)) + 2);
+    c.height = std::max(1, int(std::ceil(dv / t)) + 2);
+    order.push_back(&cb);
+  }
+  return order;
+}
+
+// What every chart's texels are baked from.
+struct ChartLight {
+  const CasterMap& casters;
+  const ShadowBias& bias;
+  bool bounce = false;           // there is ground to bounce off
+  float groundZ = 0;             // metres
+  cv::Vec3f bounceScale{0, 0, 0};  // rho * E_sun * cos(sun)
+};
+
+ChartLight chartLight(const Scene& scene, const StaticScene& st, const CasterMap& casters, const LightBasis& basis,
+                      const LightmapSettings& s) {
+  const float cosSun = float(std::max(0.0, basis.toSun[2]));
+  const cv::Vec3f sunE = scene.sun.color * scene.sun.intensity;
+  return {casters, s.bias, st.groundArea > 0, float(st.groundZ), cv::Vec3f(cv::Vec3d(st.groundAlbedo)).mul(sunE) * cosSun};
+}
+
+// The sun's visibility of the ground around and below p: the center and kGroundRing points on a
+// circle of kGroundRadiusM, at the ground's height.
+float groundVisibility(const ChartLight& l, const cv::Vec3f& p) {
+  const cv::Vec3f up(0, 0, 1);
+  float v = 0;
+  for (int j = 0; j <= kGroundRing; ++j) {
+    const float ang = float(j) * float(2 * CV_PI / kGroundRing), r = j == kGroundRing ? 0.0f : kGroundRadiusM;
+    const cv::Vec3f g(p[0] + r * std::cos(ang), p[1] + r * std::sin(ang), l.groundZ);
+    v += l.casters.have ? shadowVisibility(l.casters.map, g, up, l.bias) : 1.0f;
+  }
+  return v / float(kGroundRing + 1);
+}
+
+// Rasterizes one chart and bakes its covered texels (lightmap.h: sunVisibility, bounce).
+void bakeChart(ChartBuild& cb, const ChartLight& l) {
+  rasterizeChart(cb);
+  LightmapChart& c = cb.chart;
+  const std::size_t n = c.covered.size();
+  c.sunVisibility.assign(n, 1.0f);
+  c.bounce.assign(n, cv::Vec3f(0, 0, 0));
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!c.covered[k]) continue;
+    const cv::Vec3f& p = cb.position[k];
+    const cv::Vec3f& nrm = cb.normal[k];
+    if (l.casters.have) c.sunVisibility[k] = shadowVisibility(l.casters.map, p, nrm, l.bias);
+    if (!l.bounce || nrm[2] >= 1) continue;  // facing straight up: no view of the ground
+    c.bounce[k] = l.bounceScale * groundVisibility(l, p) * (0.5f * (1.0f - nrm[2]));
+  }
+}
+
 }  // namespace
 
 int normalAxis(const cv::Vec3f& n) {
@@ -162,123 +330,13 @@ Lightmap bakeLightmap(const Scene& scene, const SceneMeshes& meshes, const Light
   Lightmap lm;
   lm.key = lightmapKey(scene, meshes, s);
   const LightBasis basis = lightBasis(scene.sun.direction);
+  const StaticScene st = staticScene(scene, meshes);
+  const CasterMap casters = casterMap(st.casters, basis, s);
+  std::map<std::pair<int, int>, ChartBuild> builds = chartBuilds(st.world);
+  const std::vector<ChartBuild*> order = sizeCharts(builds, s);
 
-  // Static instances in world space; casters and the ground's albedo and height.
-  std::vector<WorldMesh> world;
-  std::vector<DrawItem> casters;
-  double groundArea = 0, groundZ = 1e30;
-  cv::Vec3d groundAlbedo(0, 0, 0);
-  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
-    const SceneInstance& inst = scene.instances[i];
-    if (inst.dynamic) continue;
-    const Mesh& mesh = meshes.meshes[meshes.instanceMesh[i]];
-    const cv::Matx44d m = instanceToWorld(scene, meshes, i, 0.0);
-    world.push_back(toWorld(mesh, m, int(i) + 1));
-    if (!isGround(inst.primitive)) {
-      DrawItem d;
-      d.mesh = &mesh;
-      d.modelToWorld = m;
-      casters.push_back(d);
-      continue;
-    }
-    const WorldMesh& w = world.back();
-    double area = 0;
-    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-      const cv::Vec3d a = w.positions[mesh.indices[t]], b = w.positions[mesh.indices[t + 1]], c = w.positions[mesh.indices[t + 2]];
-      area += 0.5 * cv::norm((b - a).cross(c - a));
-    }
-    for (const cv::Vec3d& p : w.positions) groundZ = std::min(groundZ, p[2]);
-    const ProceduralTexture& tex = scene.materials[inst.materialIndex].albedo;
-    groundAlbedo += area * 0.5 * cv::Vec3d(tex.colorA + tex.colorB);
-    groundArea += area;
-  }
-  if (groundArea > 0) groundAlbedo /= groundArea;
-  if (groundZ > 1e29) groundZ = 0;
-
-  // The static casters' map, fitted to their light-space bounds.
-  ShadowMap bakeMap;
-  bool haveCasters = false;
-  {
-    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
-    cv::Vec3d sum(0, 0, 0);
-    for (const DrawItem& d : casters)
-      for (const cv::Vec3f& q : d.mesh->positions) {
-        const cv::Vec3d p = apply(d.modelToWorld, q);
-        const double u = p.dot(basis.right), v = p.dot(basis.up);
-        lo[0] = std::min(lo[0], u), hi[0] = std::max(hi[0], u);
-        lo[1] = std::min(lo[1], v), hi[1] = std::max(hi[1], v);
-        haveCasters = true;
-      }
-    if (haveCasters) {
-      const double cu = 0.5 * (lo[0] + hi[0]), cv_ = 0.5 * (lo[1] + hi[1]);
-      const double radius = 0.5 * std::max(hi[0] - lo[0], hi[1] - lo[1]) + 1.0;
-      fitShadowMap(bakeMap, basis, cu * basis.right + cv_ * basis.up, radius, s.bakeShadowResolution);
-      renderShadowMap(bakeMap, casters);
-    }
-  }
-
-  // Charts: (object, axis) -> triangles, uv bounds.
-  std::map<std::pair<int, int>, ChartBuild> builds;
-  for (const WorldMesh& w : world) {
-    const Mesh& m = *w.mesh;
-    for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
-      bool axes[6] = {};
-      for (int k = 0; k < 3; ++k) axes[normalAxis(w.normals[m.indices[t + k]])] = true;
-      for (int a = 0; a < 6; ++a) {
-        if (!axes[a]) continue;
-        ChartBuild& cb = builds[{w.objectId, a}];
-        cb.tris.push_back({&w, t});
-        for (int k = 0; k < 3; ++k) {
-          const cv::Vec2f uv = m.uvs[m.indices[t + k]];
-          cb.uMin = std::min(cb.uMin, uv[0]), cb.uMax = std::max(cb.uMax, uv[0]);
-          cb.vMin = std::min(cb.vMin, uv[1]), cb.vMax = std::max(cb.vMax, uv[1]);
-        }
-      }
-    }
-  }
-  std::vector<ChartBuild*> order;
-  for (auto& [id, cb] : builds) {
-    LightmapChart& c = cb.chart;
-    c.objectId = id.first;
-    c.axis = id.second;
-    const double du = double(cb.uMax) - cb.uMin, dv = double(cb.vMax) - cb.vMin;
-    double t = s.texelM;
-    const double texels = (du / t + 2) * (dv / t + 2);
-    if (texels > s.maxTexelsPerChart) t *= std::sqrt(texels / s.maxTexelsPerChart);
-    c.texelM = float(t);
-    c.u0 = float(cb.uMin - t);
-    c.v0 = float(cb.vMin - t);
-    c.width = std::max(1, int(std::ceil(du / t)) + 2);
-    c.height = std::max(1, int(std::ceil(dv / t)) + 2);
-    order.push_back(&cb);
-  }
-
-  const float cosSun = float(std::max(0.0, basis.toSun[2]));
-  const cv::Vec3f sunE = scene.sun.color * scene.sun.intensity;
-  const cv::Vec3f bounceScale = cv::Vec3f(cv::Vec3d(groundAlbedo)).mul(sunE) * cosSun;
-  const cv::Vec3f up(0, 0, 1);
-  tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t i) {
-    ChartBuild& cb = *order[i];
-    rasterizeChart(cb);
-    LightmapChart& c = cb.chart;
-    const std::size_t n = c.covered.size();
-    c.sunVisibility.assign(n, 1.0f);
-    c.bounce.assign(n, cv::Vec3f(0, 0, 0));
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!c.covered[k]) continue;
-      const cv::Vec3f& p = cb.position[k];
-      const cv::Vec3f& nrm = cb.normal[k];
-      if (haveCasters) c.sunVisibility[k] = shadowVisibility(bakeMap, p, nrm, s.bias);
-      if (groundArea <= 0 || nrm[2] >= 1) continue;
-      float v = 0;
-      for (int j = 0; j < 9; ++j) {
-        const float ang = float(j) * float(2 * CV_PI / 8), r = j == 8 ? 0.0f : 3.0f;
-        const cv::Vec3f g(p[0] + r * std::cos(ang), p[1] + r * std::sin(ang), float(groundZ));
-        v += haveCasters ? shadowVisibility(bakeMap, g, up, s.bias) : 1.0f;
-      }
-      c.bounce[k] = bounceScale * (v / 9.0f) * (0.5f * (1.0f - nrm[2]));
-    }
-  });
+  const ChartLight light = chartLight(scene, st, casters, basis, s);
+  tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t i) { bakeChart(*order[i], light); });
 
   int maxId = 0;
   for (ChartBuild* cb : order) maxId = std::max(maxId, cb->chart.objectId);
