@@ -6,9 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include <emmintrin.h>  // SSE2: the x86-64 baseline
 
 namespace s3d {
 
@@ -70,7 +68,6 @@ inline float roundTripHalfScalar(float value) {
 
 void roundTripHalf(float* values, std::size_t count) {
   std::size_t i = 0;
-#if defined(__SSE2__)
   const __m128i absMask = _mm_set1_epi32(0x7FFFFFFF), signMask = _mm_set1_epi32(int(0x80000000u));
   const __m128i infBits = _mm_set1_epi32(0x7F800000), maxBits = _mm_set1_epi32(0x477FE000);
   const __m128i minNormal = _mm_set1_epi32(0x38800000), roundBias = _mm_set1_epi32(0x0FFF);
@@ -91,7 +88,6 @@ void roundTripHalf(float* values, std::size_t count) {
     const __m128i r = _mm_or_si128(_mm_and_si128(small, denormal), _mm_andnot_si128(small, normal));
     _mm_storeu_ps(values + i, _mm_castsi128_ps(_mm_andnot_si128(nan, _mm_or_si128(r, sign))));
   }
-#endif
   for (; i < count; ++i) values[i] = roundTripHalfScalar(values[i]);
 }
 

@@ -23,6 +23,8 @@ namespace s3d {
 
 namespace {
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
 constexpr std::array<HdrFormat, 8> kFormats = {HdrFormat::Float32, HdrFormat::Srgb8,     HdrFormat::Xbox7e3,
                                                HdrFormat::R11G11B10, HdrFormat::Half16, HdrFormat::Rgbm,
                                                HdrFormat::LogLuv,  HdrFormat::Ps3Luv};
@@ -111,7 +113,6 @@ void requireLinearRgb(const cv::Mat& image, const char* what) {
 }  // namespace
 
 std::span<const HdrFormat> allHdrFormats() { return kFormats; }
-std::span<const std::string_view> hdrFormatNames() { return kNames; }
 
 std::string_view hdrFormatName(HdrFormat format) {
   for (std::size_t i = 0; i < kFormats.size(); ++i)
@@ -119,18 +120,12 @@ std::string_view hdrFormatName(HdrFormat format) {
   throw std::invalid_argument("unknown HdrFormat value " + std::to_string(static_cast<int>(format)));
 }
 
-std::optional<HdrFormat> parseHdrFormat(std::string_view name) {
-  for (std::size_t i = 0; i < kNames.size(); ++i)
-    if (kNames[i] == name) return kFormats[i];
-  return std::nullopt;
-}
-
 int hdrStoredType(HdrFormat format) {
   return withCodec(format, []<class Codec>(Codec) { return Codec::kType; });
 }
 
 double hdrFormatMaxLuminance(HdrFormat format) {
-  if (format == HdrFormat::Float32) return std::numeric_limits<double>::infinity();
+  if (format == HdrFormat::Float32) return kInf;
   return withCodec(format, []<class Codec>(Codec) {
     return luminance(Codec::decode(Codec::encode(cv::Vec3f(FLT_MAX, FLT_MAX, FLT_MAX))));
   });

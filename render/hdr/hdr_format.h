@@ -28,11 +28,7 @@ enum class HdrFormat { Float32, Srgb8, Xbox7e3, R11G11B10, Half16, Rgbm, LogLuv,
 
 // Every format, in enum order, and its name: float, srgb8, 7e3, r11g11b10, 16f, rgbm, logluv, ps3luv.
 std::span<const HdrFormat> allHdrFormats();
-std::span<const std::string_view> hdrFormatNames();
 std::string_view hdrFormatName(HdrFormat format);
-// Exact, case-sensitive name to format; nullopt for anything else (the CLI reports the error
-// with hdrFormatNames()).
-std::optional<HdrFormat> parseHdrFormat(std::string_view name);
 
 // The cv::Mat type encodeImage returns for `format` (table above).
 int hdrStoredType(HdrFormat format);

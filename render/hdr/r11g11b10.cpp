@@ -11,6 +11,8 @@ namespace s3d {
 
 namespace {
 
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
 // MantBits = 6 (float11) or 5 (float10); exponent is 5 bits with bias 15 in both.
 template <int MantBits>
 std::uint32_t encodeSmallFloat(float value) {
@@ -35,7 +37,7 @@ template <int MantBits>
 float decodeSmallFloat(std::uint32_t code) {
   const std::uint32_t m = code & ((1u << MantBits) - 1u);
   const std::uint32_t e = (code >> MantBits) & 0x1Fu;
-  if (e == 31) return m == 0 ? std::numeric_limits<float>::infinity() : std::numeric_limits<float>::quiet_NaN();
+  if (e == 31) return m == 0 ? kInf : std::numeric_limits<float>::quiet_NaN();
   if (e == 0) return std::ldexp(static_cast<float>(m), -14 - MantBits);
   return std::ldexp(1.0f + std::ldexp(static_cast<float>(m), -MantBits), static_cast<int>(e) - 15);
 }

@@ -46,22 +46,9 @@ cv::Mat mapPixels(const cv::Mat& in, int outType, const PixelFn& fn) {
 
 }  // namespace
 
-std::optional<ToneCurve> parseToneCurve(std::string_view name) {
-  if (name == "reinhard") return ToneCurve::Reinhard;
-  if (name == "hable") return ToneCurve::Hable;
-  return std::nullopt;
-}
-
 double reinhard(double x) {
   x = sanitize(x);
   return x / (1.0 + x);  // DBL_MAX / (1 + DBL_MAX) == 1
-}
-
-double reinhardExtended(double x, double whitePoint) {
-  if (!(whitePoint > 0)) throw std::invalid_argument("reinhardExtended: whitePoint must be > 0");
-  x = sanitize(x);
-  if (x > 1e150) return x / whitePoint / whitePoint;  // x^2 would overflow; (1 + x/w^2)/(1+x) -> 1/w^2
-  return x * (1.0 + x / (whitePoint * whitePoint)) / (1.0 + x);
 }
 
 double hableCurve(double x) {

@@ -16,13 +16,8 @@ namespace s3d {
 
 enum class ToneCurve { Reinhard, Hable };
 
-// "reinhard" or "hable"; nullopt otherwise.
-std::optional<ToneCurve> parseToneCurve(std::string_view name);
-
 // x/(1+x) for x >= 0; NaN and negatives give 0, +inf gives 1.
 double reinhard(double x);
-// Extended Reinhard x(1 + x/w^2)/(1+x): reaches 1 at x = w (w > 0). Same clamps.
-double reinhardExtended(double x, double whitePoint);
 // Hable's curve f(x) (no normalisation), x >= 0.
 double hableCurve(double x);
 // f(2x)/f(11.2) for x >= 0; NaN and negatives give 0, +inf gives the curve's limit.

@@ -3,6 +3,7 @@
 // back faces is inside geometry; Kontkanen & Laine 2006 for why such probes must go).
 #include "render/probe/capture.h"
 
+#include <limits>
 #include <stdexcept>
 
 #include "render/hdr/hdr_format.h"
@@ -10,6 +11,11 @@
 #include "render/shade/sky.h"
 
 namespace s3d {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}  // namespace
 
 void captureProbe(ProbeCapture& out, CaptureScratch& s, const Scene& scene, std::span<const DrawItem> items,
                   const cv::Vec3d& position, const CaptureSettings& settings) {
@@ -29,7 +35,7 @@ void captureProbe(ProbeCapture& out, CaptureScratch& s, const Scene& scene, std:
     cam.nearZ = settings.nearZ;
     cam.farZ = settings.farZ;
     cam.interaxial = 0;
-    cam.convergence = std::numeric_limits<double>::infinity();
+    cam.convergence = kInf;
     rasterize(s.gbuffer, s.raster, cam, items, raster);
     shadeFrame(s.shaded, s.gbuffer, cam, scene);
     storeThroughFormat(s.shaded, HdrFormat::Half16);

@@ -10,6 +10,8 @@
 namespace s3d {
 namespace {
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
 double sinc(double x) { return x == 0 ? 1.0 : std::sin(CV_PI * x) / (CV_PI * x); }
 
 // min over |n| = 1 of a + b.n + n^T M n (M symmetric).
@@ -29,7 +31,7 @@ double quadraticMinimumOnSphere(double a, const cv::Vec3d& b, const cv::Matx33d&
     double s = 0;
     for (int i = 0; i < 3; ++i) {
       const double d = lam[i] - mu;
-      if (d <= 0) return std::numeric_limits<double>::infinity();
+      if (d <= 0) return kInf;
       s += beta[i] * beta[i] / (4 * d * d);
     }
     return s;
@@ -78,13 +80,6 @@ float shWindowFactor(ShWindow kind, int band, double w) {
     case ShWindow::Sinc4: return l < w ? float(std::pow(sinc(l / w), 4)) : 0.0f;
   }
   return 1.0f;
-}
-
-Sh9 shApplyWindow(const Sh9& sh, ShWindow kind, const cv::Vec3d& w) {
-  Sh9 r = sh;
-  for (int i = 0; i < kShCount; ++i)
-    for (int k = 0; k < 3; ++k) r.c[i][k] *= shWindowFactor(kind, shBand(i), w[k]);
-  return r;
 }
 
 cv::Vec3f shMinimum(const Sh9& sh) {

@@ -18,9 +18,6 @@ enum class ShWindow {
 // h_l of the window of width w (> 0) for band l (0..2).
 float shWindowFactor(ShWindow kind, int band, double w);
 
-// sh with band l of channel k scaled by shWindowFactor(kind, l, w[k]).
-Sh9 shApplyWindow(const Sh9& sh, ShWindow kind, const cv::Vec3d& w);
-
 // The exact minimum over all unit directions of shEvaluate(sh, n), per channel. On the sphere an
 // order-3 SH is a + b.n + n^T M n; its minimum solves the trust-region equation
 // (M - mu I) n = -b/2 with mu <= the smallest eigenvalue of M (found by bisection), so no

@@ -25,6 +25,8 @@ using namespace raster;
 
 namespace {
 
+constexpr float kInf = std::numeric_limits<float>::infinity();  // the depth of a sky pixel
+
 // What the resolve needs of a set-up triangle besides its RasterTri: per vertex (in the
 // RasterTri's possibly swapped order) the 8 interpolated floats, normal xyz, position xyz,
 // uv, packed so that one pixel's interpolation is two 4-wide multiply-adds per vertex.
@@ -209,7 +211,6 @@ namespace {
 // so every pixel gets the same numbers as the depth test computed for it.
 void resolveTile(GBuffer& out, const cv::Rect& r, const TileScratch& s, std::span<const TriangleChunk> chunks,
                  std::span<const std::vector<TriAttrs>> attrs) {
-  const float inf = std::numeric_limits<float>::infinity();
   const int xEnd = r.x + r.width;
   for (int py = r.y; py < r.y + r.height; ++py) {
     float* depth = out.depth.ptr<float>(py);
@@ -226,7 +227,7 @@ void resolveTile(GBuffer& out, const cv::Rect& r, const TileScratch& s, std::spa
       while (runEnd < xEnd && ids[runEnd] == id) ++runEnd;
       if (id == kNoTriangle) {
         for (; px < runEnd; ++px) {
-          depth[px] = inf;
+          depth[px] = kInf;
           for (int k = 0; k < 3; ++k) normal[3 * px + k] = position[3 * px + k] = 0;
           uv[2 * px] = uv[2 * px + 1] = 0;
           objectId[px] = materialId[px] = triangle[px] = 0;

@@ -10,6 +10,8 @@
 namespace s3d {
 namespace {
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
 // 5-point Gauss-Legendre on [0, 1]: exact for polynomials of degree 9, and |p'(u)| of a cubic
 // is smooth, so a table step of 1/32 segment is accurate far below a millimetre.
 constexpr double kGaussX[5] = {0.046910077030668, 0.230765344947158, 0.5, 0.769234655052842,
@@ -113,7 +115,7 @@ double controlPointDistance(const SplineCurve& curve, std::size_t i) {
 
 double minHorizontalRadius(const SplineCurve& curve, double stepM) {
   assert(stepM > 0);
-  double minR = std::numeric_limits<double>::infinity();
+  double minR = kInf;
   auto heading = [&](double s) {
     const cv::Vec3d t = sampleSpline(curve, s).tangent;
     return cv::Vec2d(t[0], t[1]);

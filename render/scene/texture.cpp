@@ -5,9 +5,7 @@
 #include <cmath>
 #include <cstdint>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include <emmintrin.h>  // SSE2: the x86-64 baseline
 
 // Single precision throughout: uv arrive as float, so double bought nothing but slower
 // floors. The formulations are chosen so that float stays accurate (see the square wave).
@@ -31,18 +29,8 @@ inline float squareWaveK(float x, float p, float inv2p) {
   return 1.5f * p * (x - p) - 0.5f * (x * x - p * p);
 }
 
-// Murmur3's 32-bit finalizer.
-inline std::uint32_t fmix(std::uint32_t h) {
-  h ^= h >> 16;
-  h *= 0x85ebca6bu;
-  h ^= h >> 13;
-  h *= 0xc2b2ae35u;
-  h ^= h >> 16;
-  return h;
-}
-
-// The lattice cell hash is fmix(ix * kX ^ iy * kY ^ salt * kSalt); the neighbour cells' products
-// are one addition away (ix + 1) * kX = ix * kX + kX.
+// The lattice cell hash is Murmur3's 32-bit finalizer of ix * kX ^ iy * kY ^ salt * kSalt; the
+// neighbour cells' products are one addition away (ix + 1) * kX = ix * kX + kX.
 constexpr std::uint32_t kX = 0x8da6b343u, kY = 0xd8163841u, kSalt = 0xcb1ab31fu;
 
 // 16 unit gradients, evenly spaced in angle: (cos(i pi / 8), sin(i pi / 8)), x and y adjacent
@@ -57,13 +45,11 @@ alignas(16) constexpr float kGradient[16][2] = {
 
 inline float fade(float t) { return t * t * t * (t * (t * 6 - 15) + 10); }
 
-#if defined(__SSE2__)
 // a * b per 32-bit lane, low 32 bits (SSE2 has no pmulld): even and odd lanes through pmuludq.
 inline __m128i mulLo(__m128i a, __m128i b) {
   const __m128i even = _mm_mul_epu32(a, b), odd = _mm_mul_epu32(_mm_srli_epi64(a, 32), _mm_srli_epi64(b, 32));
   return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)), _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
 }
-#endif
 
 // Gradient noise in about [-0.71, 0.71], zero on lattice points, mean 0. saltTerm = salt * kSalt.
 inline float gradientNoise(float x, float y, std::uint32_t saltTerm) {
@@ -73,9 +59,8 @@ inline float gradientNoise(float x, float y, std::uint32_t saltTerm) {
   const auto iy = static_cast<std::uint32_t>(static_cast<std::int64_t>(fy));
   const float dx = x - fx, dy = y - fy;
   const float u = fade(dx), v = fade(dy);
-#if defined(__SSE2__)
-  // The four corners (00, 10, 01, 11) in the four lanes: the same operations as the scalar
-  // path below, so the same bits.
+  // The four corners (00, 10, 01, 11) in the four lanes; the finalizer is h ^= h >> 16,
+  // h *= 0x85ebca6b, h ^= h >> 13, h *= 0xc2b2ae35, h ^= h >> 16; the low 4 bits pick a gradient.
   const __m128i hx = _mm_add_epi32(_mm_set1_epi32(int(ix * kX)), _mm_setr_epi32(0, int(kX), 0, int(kX)));
   const __m128i hy = _mm_add_epi32(_mm_set1_epi32(int(iy * kY)), _mm_setr_epi32(0, 0, int(kY), int(kY)));
   __m128i h = _mm_xor_si128(_mm_xor_si128(hx, hy), _mm_set1_epi32(int(saltTerm)));
@@ -97,17 +82,6 @@ inline float gradientNoise(float x, float y, std::uint32_t saltTerm) {
   const __m128 cNext = _mm_shuffle_ps(c, c, _MM_SHUFFLE(2, 3, 0, 1));            // c10 c00 c11 c01
   const __m128 ab = _mm_add_ps(c, _mm_mul_ps(_mm_set1_ps(u), _mm_sub_ps(cNext, c)));  // a . b .
   const float a = _mm_cvtss_f32(ab), b = _mm_cvtss_f32(_mm_movehl_ps(ab, ab));
-#else
-  auto corner = [](std::uint32_t hash, float ox, float oy) {
-    const float* g = kGradient[hash & 15u];
-    return g[0] * ox + g[1] * oy;
-  };
-  const std::uint32_t hx0 = ix * kX, hx1 = hx0 + kX, hy0 = iy * kY ^ saltTerm, hy1 = (iy * kY + kY) ^ saltTerm;
-  const float c00 = corner(fmix(hx0 ^ hy0), dx, dy), c10 = corner(fmix(hx1 ^ hy0), dx - 1, dy);
-  const float c01 = corner(fmix(hx0 ^ hy1), dx, dy - 1), c11 = corner(fmix(hx1 ^ hy1), dx - 1, dy - 1);
-  const float a = c00 + u * (c10 - c00);
-  const float b = c01 + u * (c11 - c01);
-#endif
   return a + v * (b - a);
 }
 

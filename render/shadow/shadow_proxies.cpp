@@ -1,11 +1,17 @@
 #include "render/shadow/shadow_proxies.h"
 
 #include <algorithm>
+#include <limits>
 #include <variant>
 
 #include "render/scene/tessellate.h"
 
 namespace s3d {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+}  // namespace
 
 ShadowProxies buildShadowProxies(const Scene& scene, const SceneMeshes& meshes) {
   ShadowProxies out;
@@ -22,7 +28,8 @@ ShadowProxies buildShadowProxies(const Scene& scene, const SceneMeshes& meshes) 
       placed.emplace_back(out.meshes.size() - 1, world);
       continue;
     }
-    cv::Vec3f lo(1e30f, 1e30f, 1e30f), hi(-1e30f, -1e30f, -1e30f);
+    if (mesh.positions.empty()) continue;  // nothing to cast
+    cv::Vec3f lo(kInf, kInf, kInf), hi(-kInf, -kInf, -kInf);
     for (const cv::Vec3f& v : mesh.positions)
       for (int k = 0; k < 3; ++k) {
         lo[k] = std::min(lo[k], v[k]);

@@ -56,19 +56,10 @@ cv::Mat hostileImage() {
   return img;
 }
 
-TEST(HdrFormat, ParsesEveryNameAndRejectsOthers) {
-  ASSERT_EQ(hdrFormatNames().size(), 8u);
+TEST(HdrFormat, NamesEveryFormatAsTheCliSpellsIt) {
   ASSERT_EQ(allHdrFormats().size(), 8u);
-  for (HdrFormat f : allHdrFormats()) EXPECT_EQ(parseHdrFormat(hdrFormatName(f)), f);
-  EXPECT_EQ(parseHdrFormat("float"), HdrFormat::Float32);
-  EXPECT_EQ(parseHdrFormat("srgb8"), HdrFormat::Srgb8);
-  EXPECT_EQ(parseHdrFormat("7e3"), HdrFormat::Xbox7e3);
-  EXPECT_EQ(parseHdrFormat("r11g11b10"), HdrFormat::R11G11B10);
-  EXPECT_EQ(parseHdrFormat("16f"), HdrFormat::Half16);
-  EXPECT_EQ(parseHdrFormat("rgbm"), HdrFormat::Rgbm);
-  EXPECT_EQ(parseHdrFormat("logluv"), HdrFormat::LogLuv);
-  EXPECT_EQ(parseHdrFormat("ps3luv"), HdrFormat::Ps3Luv);
-  for (const char* bad : {"", "7E3", "half", "float32", " rgbm", "logluv "}) EXPECT_FALSE(parseHdrFormat(bad)) << bad;
+  const char* expected[] = {"float", "srgb8", "7e3", "r11g11b10", "16f", "rgbm", "logluv", "ps3luv"};
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(hdrFormatName(allHdrFormats()[i]), expected[i]);
 }
 
 TEST(HdrFormat, EncodesToTheDocumentedStoredTypes) {

@@ -25,13 +25,6 @@ TEST(HdrToneMap, ReinhardIsXOverOnePlusX) {
   EXPECT_EQ(reinhard(-1), 0.0);  // x = -1 would divide by zero
 }
 
-TEST(HdrToneMap, ExtendedReinhardReachesOneAtTheWhitePoint) {
-  EXPECT_DOUBLE_EQ(reinhardExtended(4, 4), 1.0);
-  EXPECT_DOUBLE_EQ(reinhardExtended(1, 1e9), 0.5);  // huge white point: plain Reinhard
-  EXPECT_TRUE(std::isfinite(reinhardExtended(kInf, 4)));
-  EXPECT_THROW(reinhardExtended(1, 0), std::invalid_argument);
-}
-
 TEST(HdrToneMap, HableIsNormalisedToOneAtHalfTheWhitePoint) {
   EXPECT_NEAR(hableCurve(0), 0.0, 1e-15);  // DE/DF - E/F
   EXPECT_DOUBLE_EQ(hable(11.2 / 2), 1.0);  // f(2 * 5.6) / f(11.2)
@@ -43,9 +36,6 @@ TEST(HdrToneMap, HableIsNormalisedToOneAtHalfTheWhitePoint) {
     ASSERT_GT(hable(x), previous) << x;
     previous = hable(x);
   }
-  EXPECT_EQ(parseToneCurve("hable"), ToneCurve::Hable);
-  EXPECT_EQ(parseToneCurve("reinhard"), ToneCurve::Reinhard);
-  EXPECT_FALSE(parseToneCurve("aces"));
 }
 
 TEST(HdrToneMap, DisplayOutputIsSrgb8InRgbOrder) {
