@@ -104,5 +104,23 @@ TEST(Passes, ARenderedFrameTimesWhatRanAndExplainListsEveryPass) {
   EXPECT_NE(text.find("no --truth"), std::string::npos);
 }
 
+TEST(Passes, APassWithNothingToDoAtRunTimeIsSkippedWithTheReason) {
+  const Scene s = clip(std::string(kGround) + "," + kBox + "," + kCar);
+  const SceneMeshes meshes = buildMeshes(s);
+  FrameSettings settings = everything();
+  settings.post = {};  // no post effect: the caller tone maps the buffer
+  AdaptationState a;
+  RenderedFrame f;
+  renderFrame(f, s, meshes, 1, settings, a, nullptr);  // no scene lighting prepared
+  EXPECT_TRUE(planPasses(s, settings).runs(Pass::LightmapBake));
+  EXPECT_FALSE(f.passes.runs(Pass::LightmapBake));
+  EXPECT_EQ(f.passes[Pass::LightmapBake].why, "no scene lighting prepared (prepareSceneLighting)");
+  EXPECT_FALSE(f.passes.runs(Pass::ProxyShadowMap));
+  EXPECT_EQ(f.passes[Pass::ProxyShadowMap].ms, 0.0);
+  EXPECT_TRUE(f.passes.runs(Pass::ShadowMask));  // the dynamic casters need no scene lighting
+  EXPECT_FALSE(f.passes.runs(Pass::ToneMap));
+  EXPECT_TRUE(f.post.display.empty());
+}
+
 }  // namespace
 }  // namespace s3d
