@@ -99,20 +99,9 @@ void percentiles(ReprojectStats& st, const cv::Mat& dPlane, const cv::Mat& flagP
   }
 }
 
-}  // namespace
-
-void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat& depth,
-               const DepthEncoding& enc, const StereoRig& rig, std::span<const EyeView> eyes,
-               int outWidth, const ReprojectSettings& settings, ReprojectStats* stats) {
-  validate(color, depth, eyes, outWidth);
-  const auto start = std::chrono::steady_clock::now();
-  const int srcW = color.cols, h = color.rows, ch = color.channels();
-  const int margin = (srcW - outWidth) / 2;
-  const bool diag = settings.diagnostics;
-  const bool wantStats = stats != nullptr;
-  const bool wantFlags = diag || wantStats;
-  const size_t nEyes = eyes.size();
-
+// Sizes every eye's planes (reused when they fit: a sequence allocates once); without
+// diagnostics their planes are released, so that no stale ones from an earlier frame remain.
+void allocateOutputs(std::vector<EyeResult>& out, size_t nEyes, int h, int outWidth, int ch, bool diag) {
   out.resize(nEyes);
   for (auto& e : out) {
     e.color.create(h, outWidth, CV_32FC(ch));
@@ -121,18 +110,155 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
       e.pixelClass.create(h, outWidth, CV_8UC1);
       e.parallaxPx.create(h, outWidth, CV_32FC1);
       e.flags.create(h, outWidth, CV_8UC1);
-    } else {  // no stale diagnostics from an earlier frame
+    } else {
       e.pixelClass.release();
       e.parallaxPx.release();
       e.flags.release();
     }
   }
+}
+
+// What every row of one call shares.
+struct RowContext {
+  const cv::Mat& color;
+  const cv::Mat& depth;
+  const DepthEncoding& enc;
+  const StereoRig& rig;
+  std::span<const EyeView> eyes;
+  const ReprojectSettings& settings;
+  std::vector<EyeResult>& out;
+  int srcW, h, ch, outWidth, margin;
+  bool diag, wantStats, stream;
+  cv::Mat dPlane, flagPlane;  // source parallax and flags, for percentiles (stats only)
+};
+
+// Decode: source row y's parallax, keys and depth into the task's scratch (and with stats
+// its flags, counted and kept for the percentiles). Returns the eye's depth source row (the
+// stored row itself where the decode leaves it unchanged).
+const float* decodeRow(RowContext& f, Scratch& s, LocalStats& ls, int y) {
+  const ParallaxRow pr{s.dPx.data(), s.key.data(), s.depthOut.data(),
+                       f.diag || f.wantStats ? s.flags.data() : nullptr};
+  const float* depthRow =
+      decodeDepthRowOrAlias(pr, f.depth.ptr<float>(y), f.srcW, y, f.srcW, f.h, f.enc, f.rig);
+  if (f.wantStats) {
+    std::copy(s.dPx.begin(), s.dPx.end(), f.dPlane.ptr<float>(y));
+    std::copy(s.flags.begin(), s.flags.end(), f.flagPlane.ptr<uint8_t>(y));
+    for (uint8_t fl : s.flags) {
+      ls.invalid += (fl & kFlagInvalid) != 0;
+      ls.minZ += (fl & kFlagMinZ) != 0;
+      ls.back += (fl & kFlagSepBack) != 0;
+      ls.front += (fl & kFlagSepFront) != 0;
+    }
+  }
+  return depthRow;
+}
+
+// Raster of the source's own view (k = 0): nothing moves, nothing to fill.
+void ownViewRow(const RowContext& f, Scratch& s, LocalStats& ls, StageClock& clock, EyeResult& r,
+                int y, const float* depthRow) {
+  rasterIdentity(s.raster, f.outWidth, f.margin, f.diag || f.wantStats);
+  computeTaps(s.raster, f.srcW, f.ch);
+  clock.lap(ls, kRaster);
+  sampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), f.color.ptr<float>(y), depthRow, f.ch,
+            f.srcW, s.raster, f.settings.filter, f.stream);
+}
+
+// A moving eye's row: scatter, fill, then positions, taps and sampling in one pass (its time
+// counts as "sample").
+void movingEyeRow(const RowContext& f, Scratch& s, LocalStats& ls, StageClock& clock, EyeResult& r,
+                  int y, float k, const float* depthRow) {
+  sizeItems(s.items, f.outWidth);  // no clearItems: the scatter writes every bin it does not imply
+  scatterItems(s.items, s.dPx.data(), s.key.data(), f.srcW, f.margin, k,
+               keysAlwaysFinite(f.enc.kind), /*implyChains=*/true);
+  clock.lap(ls, kScatter);
+  resolveScatteredHoles(s.items, f.settings.fill);  // the scatter wrote the links
+  clock.lap(ls, kFill);
+  rasterSampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), s.raster, s.items,
+                  f.color.ptr<float>(y), depthRow, f.ch, f.srcW, f.margin, f.settings.filter,
+                  f.diag || f.wantStats, f.stream);
+}
+
+// Diagnostics of one eye's row: classes, and per pixel the full parallax d of the surface
+// seen (this eye's shift / k; k = 0: the source's own) and its source pixel's flags.
+void diagnosticsRow(const RowContext& f, const Scratch& s, EyeResult& r, int y, float k) {
+  std::copy(s.raster.cls.begin(), s.raster.cls.end(), r.pixelClass.ptr<uint8_t>(y));
+  float* par = r.parallaxPx.ptr<float>(y);
+  uint8_t* fl = r.flags.ptr<uint8_t>(y);
+  for (int x = 0; x < f.outWidth; ++x) {
+    const size_t i = size_t(std::clamp(floorToInt(s.raster.srcX[size_t(x)]), 0, f.srcW - 1));
+    par[x] = k != 0.f ? s.raster.shift[size_t(x)] / k : s.dPx[i];
+    fl[x] = s.flags[i];
+  }
+}
+
+// One band of rows, every eye of a row while its source row is in cache.
+void reprojectBand(RowContext& f, Scratch& s, LocalStats& ls, const tbb::blocked_range<int>& rows) {
+  s.dPx.resize(size_t(f.srcW));
+  s.key.resize(size_t(f.srcW));
+  s.depthOut.resize(size_t(f.srcW));
+  s.flags.resize(size_t(f.srcW));
+  for (int y = rows.begin(); y != rows.end(); ++y) {
+    StageClock clock(f.wantStats);
+    const float* depthRow = decodeRow(f, s, ls, y);
+    clock.lap(ls, kDecode);
+    for (size_t e = 0; e < f.eyes.size(); ++e) {
+      const float k = float(f.eyes[e].k);
+      EyeResult& r = f.out[e];
+      if (k == 0.f)
+        ownViewRow(f, s, ls, clock, r, y, depthRow);
+      else
+        movingEyeRow(f, s, ls, clock, r, y, k, depthRow);
+      clock.lap(ls, kSample);
+      if (f.wantStats)
+        for (uint8_t c : s.raster.cls) ++ls.classCounts[e][c];
+      if (f.diag) diagnosticsRow(f, s, r, y, k);
+    }
+  }
+}
+
+// The per-task counts and stage times summed, the percentiles and the wall time.
+void collectStats(ReprojectStats& st, const RowContext& f, tbb::combinable<LocalStats>& local,
+                  std::chrono::steady_clock::time_point start) {
+  const size_t nEyes = f.eyes.size();
+  st = ReprojectStats{};
+  st.sourcePixels = int64_t(f.srcW) * f.h;
+  st.eyes.resize(nEyes);
+  for (size_t e = 0; e < nEyes; ++e) {
+    st.eyes[e].name = f.eyes[e].name;
+    st.eyes[e].k = f.eyes[e].k;
+  }
+  std::array<int64_t, kStageCount> ns{};
+  local.combine_each([&](const LocalStats& ls) {
+    st.invalidPixels += ls.invalid;
+    st.clampMinZ += ls.minZ;
+    st.clampBack += ls.back;
+    st.clampFront += ls.front;
+    for (size_t e = 0; e < nEyes; ++e)
+      for (int c = 0; c < kPixelClassCount; ++c) st.eyes[e].classCounts[c] += ls.classCounts[e][c];
+    for (int i = 0; i < kStageCount; ++i) ns[i] += ls.ns[i];
+  });
+  for (int i = 0; i < kStageCount; ++i) st.stages.push_back({kStageNames[i], double(ns[i]) * 1e-6});
+  percentiles(st, f.dPlane, f.flagPlane);
+  st.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat& depth,
+               const DepthEncoding& enc, const StereoRig& rig, std::span<const EyeView> eyes,
+               int outWidth, const ReprojectSettings& settings, ReprojectStats* stats) {
+  validate(color, depth, eyes, outWidth);
+  const auto start = std::chrono::steady_clock::now();
+  const int srcW = color.cols, h = color.rows, ch = color.channels();
+  const size_t nEyes = eyes.size();
+  allocateOutputs(out, nEyes, h, outWidth, ch, settings.diagnostics);
   const bool stream = streamOutputs(settings.stores, nEyes * out[0].color.total() *
                                                         (out[0].color.elemSize() + sizeof(float)));
-  cv::Mat dPlane, flagPlane;  // source parallax and flags, for percentiles
-  if (wantStats) {
-    dPlane.create(h, srcW, CV_32FC1);
-    flagPlane.create(h, srcW, CV_8UC1);
+  RowContext f{color, depth, enc, rig, eyes, settings, out, srcW, h, ch, outWidth,
+               (srcW - outWidth) / 2, settings.diagnostics, stats != nullptr, stream, {}, {}};
+  if (f.wantStats) {
+    f.dPlane.create(h, srcW, CV_32FC1);
+    f.flagPlane.create(h, srcW, CV_8UC1);
   }
 
   tbb::enumerable_thread_specific<Scratch> scratch;
@@ -141,94 +267,13 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
     s.classCounts.resize(nEyes);
     return s;
   });
-
-  auto body = [&](const tbb::blocked_range<int>& rows) {
-    Scratch& s = scratch.local();
-    LocalStats& ls = local.local();
-    s.dPx.resize(size_t(srcW));
-    s.key.resize(size_t(srcW));
-    s.depthOut.resize(size_t(srcW));
-    s.flags.resize(size_t(srcW));
-    const ParallaxRow pr{s.dPx.data(), s.key.data(), s.depthOut.data(),
-                         wantFlags ? s.flags.data() : nullptr};
-    for (int y = rows.begin(); y != rows.end(); ++y) {
-      StageClock clock(wantStats);
-      const float* depthRow = decodeDepthRowOrAlias(pr, depth.ptr<float>(y), srcW, y, srcW, h, enc, rig);
-      if (wantStats) {
-        std::copy(s.dPx.begin(), s.dPx.end(), dPlane.ptr<float>(y));
-        std::copy(s.flags.begin(), s.flags.end(), flagPlane.ptr<uint8_t>(y));
-        for (uint8_t f : s.flags) {
-          ls.invalid += (f & kFlagInvalid) != 0;
-          ls.minZ += (f & kFlagMinZ) != 0;
-          ls.back += (f & kFlagSepBack) != 0;
-          ls.front += (f & kFlagSepFront) != 0;
-        }
-      }
-      clock.lap(ls, kDecode);
-      for (size_t e = 0; e < nEyes; ++e) {
-        const float k = float(eyes[e].k);
-        EyeResult& r = out[e];
-        if (k == 0.f) {  // the source's own view: nothing moves, nothing to fill
-          rasterIdentity(s.raster, outWidth, margin, diag || wantStats);
-          computeTaps(s.raster, srcW, ch);
-          clock.lap(ls, kRaster);
-          sampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), color.ptr<float>(y),
-                    depthRow, ch, srcW, s.raster, settings.filter, stream);
-        } else {
-          sizeItems(s.items, outWidth);  // no clearItems: the scatter writes every bin it does not imply
-          scatterItems(s.items, s.dPx.data(), s.key.data(), srcW, margin, k, keysAlwaysFinite(enc.kind),
-                       /*implyChains=*/true);
-          clock.lap(ls, kScatter);
-          resolveScatteredHoles(s.items, settings.fill);  // the scatter wrote the links
-          clock.lap(ls, kFill);
-          // Positions, taps and sampling in one pass: its time counts as "sample".
-          rasterSampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), s.raster, s.items,
-                          color.ptr<float>(y), depthRow, ch, srcW, margin,
-                          settings.filter, diag || wantStats, stream);
-        }
-        clock.lap(ls, kSample);
-        if (wantStats)
-          for (uint8_t c : s.raster.cls) ++ls.classCounts[e][c];
-        if (diag) {
-          std::copy(s.raster.cls.begin(), s.raster.cls.end(), r.pixelClass.ptr<uint8_t>(y));
-          float* par = r.parallaxPx.ptr<float>(y);
-          uint8_t* fl = r.flags.ptr<uint8_t>(y);
-          // The full parallax d of the surface seen: this eye's shift / k (k = 0: source's own).
-          for (int x = 0; x < outWidth; ++x) {
-            const size_t i = size_t(std::clamp(floorToInt(s.raster.srcX[size_t(x)]), 0, srcW - 1));
-            par[x] = k != 0.f ? s.raster.shift[size_t(x)] / k : s.dPx[i];
-            fl[x] = s.flags[i];
-          }
-        }
-      }
-    }
+  auto band = [&](const tbb::blocked_range<int>& rows) {
+    reprojectBand(f, scratch.local(), local.local(), rows);
   };
-  tbb::parallel_for(tbb::blocked_range<int>(0, h, std::max(1, settings.bandRows)), body,
+  tbb::parallel_for(tbb::blocked_range<int>(0, h, std::max(1, settings.bandRows)), band,
                     tbb::simple_partitioner());
 
-  if (wantStats) {
-    ReprojectStats& st = *stats;
-    st = ReprojectStats{};
-    st.sourcePixels = int64_t(srcW) * h;
-    st.eyes.resize(nEyes);
-    for (size_t e = 0; e < nEyes; ++e) {
-      st.eyes[e].name = eyes[e].name;
-      st.eyes[e].k = eyes[e].k;
-    }
-    std::array<int64_t, kStageCount> ns{};
-    local.combine_each([&](const LocalStats& ls) {
-      st.invalidPixels += ls.invalid;
-      st.clampMinZ += ls.minZ;
-      st.clampBack += ls.back;
-      st.clampFront += ls.front;
-      for (size_t e = 0; e < nEyes; ++e)
-        for (int c = 0; c < kPixelClassCount; ++c) st.eyes[e].classCounts[c] += ls.classCounts[e][c];
-      for (int i = 0; i < kStageCount; ++i) ns[i] += ls.ns[i];
-    });
-    for (int i = 0; i < kStageCount; ++i) st.stages.push_back({kStageNames[i], double(ns[i]) * 1e-6});
-    percentiles(st, dPlane, flagPlane);
-    st.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  }
+  if (stats) collectStats(*stats, f, local, start);
 }
 
 std::vector<EyeResult> reproject(const cv::Mat& color, const cv::Mat& depth,

@@ -1,7 +1,7 @@
 #pragma once
 // Stereo from one view: per-scanline forward reprojection through an item buffer,
 // after "Rendering in Cars 2" (SIGGRAPH 2011, stereo 3D as a post process).
-// Algorithm: ../shared/DESIGN.md, "The item-buffer scanline reprojector".
+// Algorithm: docs/item_buffer.md.
 
 #include <array>
 #include <cstdint>
@@ -21,9 +21,7 @@ enum class Filter { Nearest, Linear, Cubic };
 // How the output rows are stored. Streaming (non-temporal) stores skip reading every output
 // cache line before writing it, but leave nothing in the cache; they pay only when the
 // outputs would not stay in it anyway. Auto streams when a call's output is larger than 3/4
-// of the last-level cache (the rule glibc's memcpy follows). On the 2-core bench VM (which
-// reports a 508 MB L3) cached stores were 8-16% faster with the SSE2 loops, within 2% with
-// the AVX2 ones (s3d_bench times both).
+// of the last-level cache (the rule glibc's memcpy follows); s3d_bench times both.
 enum class OutputStores { Auto, Cached, Streaming };
 
 // Class of the item that produced an output pixel.

@@ -17,8 +17,4 @@ double parallaxPx(const StereoRig& rig, double z) {
   return rig.focalPx * rig.interaxial * (1.0 / rig.convergence - 1.0 / z);
 }
 
-bool hasClamps(const StereoRig& rig) {
-  return rig.zMin > 0 || std::isfinite(rig.dBackPx) || std::isfinite(rig.dFrontPx);
-}
-
 }  // namespace s3d

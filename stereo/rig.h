@@ -1,5 +1,5 @@
 #pragma once
-// The stereo rig and the parallax model (docs: ../shared/DESIGN.md, "The parallax model").
+// The stereo rig and the parallax model (docs/parallax.md).
 //
 // Convention used everywhere in s3d: pixel x covers [x, x+1) and its center is x + 0.5.
 // Parallax d is in output pixels, positive behind the screen, and is the full left-to-right
@@ -30,9 +30,6 @@ double dBackFromDisplay(double eyeSeparationMm, double screenWidthMm, int widthP
 
 // Full parallax d(z) = f_px * b * (1/z_c - 1/z) for planar depth z (no clamps).
 double parallaxPx(const StereoRig& rig, double z);
-
-// True when the rig has any clamp enabled: frames without clamps skip the clamp pass.
-bool hasClamps(const StereoRig& rig);
 
 // A view to synthesize: its name ("left", "right") and its offset k in interaxials
 // relative to the source camera (center source: -0.5 / +0.5; left source: right at +1).

@@ -1,7 +1,8 @@
-// Sampling of one output row (docs/item_buffer.md, sampling): per-pixel taps and weights from
-// the raster's source positions, and the samplers that read the source row at them (nearest,
-// linear, cubic; chain spans), storing rows through the cache or streaming them to memory.
-// The taps and the RGBA chain span run in vectors of every width (sample_kernels.inl).
+// Sampling of one output row (docs/item_buffer.md, filters and sampling): per-pixel taps and
+// weights from the raster's source positions, and the samplers that read the source row at
+// them (nearest, linear, cubic; chain spans), storing rows through the cache or streaming them
+// to memory. The taps and the RGBA chain span run in vectors of every width
+// (sample_kernels.inl).
 #include "stereo/sample.h"
 
 #include <algorithm>
