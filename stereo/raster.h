@@ -1,10 +1,10 @@
 #pragma once
-// Raster: turn a filled item buffer into one output row. For each output pixel center
-// c = x + 0.5 the items bracketing c in new x give the source position (old x): linearly
-// interpolated across a link, otherwise taken from the item whose +-1/2-pixel footprint
-// covers c (the nearer if both or neither do) and extrapolated with slope 1. A separate
-// pass turns positions into clamped sample indices and weights, so that the sampling loop
-// over the channels is lean.
+// Raster (docs/item_buffer.md, raster): turn a filled item buffer into one output row. For
+// each output pixel center c = x + 0.5 the items bracketing c in new x give the source
+// position (old x): linearly interpolated across a link, otherwise taken from the item whose
+// +-1/2-pixel footprint covers c (the nearer if both or neither do) and extrapolated with
+// slope 1. A separate pass turns positions into clamped sample indices and weights, so that
+// the sampling loop over the channels is lean.
 
 #include <cstdint>
 #include <vector>
