@@ -149,8 +149,9 @@ ShadeRow shadeRow(cv::Mat& radiance, const GBuffer& g, const ShadeLighting& ligh
 }
 
 // The radiance leaving surface pixel x of a row towards the eye: albedo (textured by the
-// pixel's footprint) times sun, sky or probe irradiance, Blinn-Phong highlight, mirror term, emission.
-inline V3 shadeSurface(const ShadeConsts& k, const ShadeRow& row, int x) {
+// pixel's footprint) times sun, sky or probe irradiance, Blinn-Phong highlight, mirror term,
+// emission. Inlined into the pixel loop, which keeps the row's pointers in registers.
+[[gnu::always_inline]] inline V3 shadeSurface(const ShadeConsts& k, const ShadeRow& row, int x) {
   assert(size_t(row.material[x]) < k.materials.size());
   const MaterialConsts& mc = k.materials[size_t(row.material[x])];
   const Material& m = *mc.m;
