@@ -28,6 +28,7 @@ if(S3D_SANITIZE)
       -fno-sanitize-recover=undefined)
   add_compile_options(${s3d_sanitize_flags})
   add_link_options(${s3d_sanitize_flags})
+  add_compile_definitions(S3D_VALIDATE_ITEMS)  # scatterItems checks its item buffer (validateItems)
 endif()
 
 find_package(TBB REQUIRED)

@@ -1,26 +1,23 @@
-// Hole pass of one row (../shared/DESIGN.md, step 3). Most bins are occupied and linked,
-// so the pass is a vectorized sweep (links; in the kernel the scatter writes them) and one
-// vectorized scan for the pairs without a link, followed by two serial walks over those
-// pairs only, for cracks and for empty runs: every crack candidate and every empty bin
-// follows a missing link. The pairs of implied chains (item_buffer.h) are linked by definition:
-// the scan skips them, and the walks never reach their bins (the chains' margins).
+// Hole pass of one row (docs/item_buffer.md, holes). Most bins are occupied and linked, so
+// the pass is a vectorized sweep for the links (none after scatterItems, which writes them)
+// and one vectorized scan for the pairs without a link, followed by two serial walks over
+// those pairs only, for cracks and for empty runs: every crack candidate and every empty bin
+// follows a missing link. The pairs of implied chains (implied_chains.h) are linked by
+// definition: the scan skips them, and the walks never reach their bins (the chains' margins).
 #include "stereo/hole_fill.h"
+
+#include <immintrin.h>
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <cstring>
-#include <limits>
 #include <span>
 
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
+#include "stereo/implied_chains.h"
 
 namespace s3d {
 namespace {
 
-constexpr float kEmptyKey = std::numeric_limits<float>::infinity();
 inline bool occupied(const ItemBuffer& it, int j) { return it.key[j] < kEmptyKey; }
 
 inline float binCenter(int j) { return float(j - 1) + 0.5f; }  // bin index j holds pixel j-1
@@ -87,7 +84,6 @@ void linkItems(ItemBuffer& it) {
   float* link = it.link.data();
   float* same = it.same.data();
   int j = 0;
-#if defined(__SSE2__)
   // Links and `same` in one pass (GCC if-converts the scalar form only as two loops).
   const __m128 inf = _mm_set1_ps(kEmptyKey), one = _mm_set1_ps(1.f);
   const __m128 adjacent = _mm_set1_ps(kAdjacentSrcPx), continuous = _mm_set1_ps(kContinuousShiftPx);
@@ -104,7 +100,6 @@ void linkItems(ItemBuffer& it) {
                                       _mm_cmpeq_ps(dS, _mm_setzero_ps()));
     _mm_storeu_ps(same + j, _mm_and_ps(chained, one));
   }
-#endif
   for (; j + 1 < bins; ++j) linkPair(it, j);
   std::fill_n(link + bins - 1, kLinkPadding + 1, 0.f);  // the last bin, then the padding
   std::fill_n(same + bins - 1, kLinkPadding + 1, 0.f);
@@ -117,7 +112,6 @@ namespace {
 // walk ahead) still reads.
 // The pairs of [j, end) without a link, appended at out; returns the new end of the list.
 int32_t* listUnlinkedIn(const float* link, int j, int end, int32_t* out) {
-#if defined(__SSE2__)
   // Links are 1.f or 0.f: as int32 they saturate to 0x7fff / 0 when packed to int16, and
   // to 0x7f / 0 as bytes; one byte compare with zero marks the unlinked ones.
   for (; j + 16 <= end; j += 16) {
@@ -129,7 +123,6 @@ int32_t* listUnlinkedIn(const float* link, int j, int end, int32_t* out) {
     unsigned m = unsigned(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_setzero_si128())));
     for (; m != 0; m &= m - 1) *out++ = j + std::countr_zero(m);
   }
-#endif
   for (; j < end; ++j)
     if (link[j] == 0.f) *out++ = j;
   return out;
@@ -142,12 +135,7 @@ void listUnlinked(ItemBuffer& it) {
   if (it.unlinked.size() < size_t(pairs)) it.unlinked.resize(size_t(pairs));
   int32_t* const first = it.unlinked.data();
   int32_t* out = first;
-  int j = 0;
-  for (const ImpliedChain& c : it.implied) {
-    out = listUnlinkedIn(it.link.data(), j, c.first - 1, out);
-    j = c.last;
-  }
-  out = listUnlinkedIn(it.link.data(), j, pairs, out);
+  forEachWrittenPairRun(it, pairs, [&](int j0, int j1) { out = listUnlinkedIn(it.link.data(), j0, j1, out); });
   it.unlinkedCount = size_t(out - first);
 }
 

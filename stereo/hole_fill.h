@@ -7,35 +7,43 @@
 // this pass every bin holds at most one item and the raster's bracket search is one compare.
 
 #include <cmath>
-#include <limits>
 
 #include "stereo/item_buffer.h"
 
 namespace s3d {
 
 // Source-adjacency threshold (source pixels) and shift-continuity threshold (output pixels)
-// of the rounding-hole test. Measured on a prototype (../shared/DESIGN.md): treating every
-// edge as continuous costs ~1.2 dB, never interpolating ~0.4 dB.
+// of the rounding-hole test, chosen on a prototype (docs/item_buffer.md, links and the
+// continuity threshold).
 inline constexpr float kAdjacentSrcPx = 1.5f;
 inline constexpr float kContinuousShiftPx = 1.0f;
 
 // True when items a and b (bin indices) come from neighbouring source pixels of one surface.
 bool itemsConnected(const ItemBuffer& items, int a, int b);
 
-// Writes link[j] and same[j] for the items in bins j and j + 1: what linkItems writes.
-inline void linkPair(ItemBuffer& it, int j) {
-  constexpr float kEmpty = std::numeric_limits<float>::infinity();
+// The link and `same` of the pair (j, j + 1), from its two bins: what linkItems writes.
+struct PairFlags {
+  float link, same;  // 1.f or 0.f
+};
+inline PairFlags pairFlags(const ItemBuffer& it, int j) {
   const size_t a = size_t(j), b = a + 1;
   const float dO = it.oldX[b] - it.oldX[a], dS = it.shift[b] - it.shift[a];
-  const bool linked = (it.key[a] < kEmpty) & (it.key[b] < kEmpty) &
+  const bool linked = (it.key[a] < kEmptyKey) & (it.key[b] < kEmptyKey) &
                       (std::fabs(dO) <= kAdjacentSrcPx) & (std::fabs(dS) < kContinuousShiftPx);
-  it.link[a] = linked ? 1.f : 0.f;
-  it.same[a] = linked & (dO == 1.f) & (dS == 0.f) ? 1.f : 0.f;
+  return {linked ? 1.f : 0.f, (linked & (dO == 1.f) & (dS == 0.f)) ? 1.f : 0.f};
+}
+
+// Writes link[j] and same[j] for the items in bins j and j + 1.
+inline void linkPair(ItemBuffer& it, int j) {
+  const PairFlags f = pairFlags(it, j);
+  it.link[size_t(j)] = f.link;
+  it.same[size_t(j)] = f.same;
 }
 
 // Links every pair of occupied neighbouring bins whose items are connected, and marks the
 // pairs that are consecutive source pixels with the same shift (ItemBuffer::same). Fills
 // and crack removal later touch only bins that no such pair contains, so `same` stays valid.
+// Reads every bin: no implied chains (writeImpliedChains first).
 void linkItems(ItemBuffer& items);
 
 // Empties each lone farther item between two connected nearer items that it is connected
@@ -51,7 +59,8 @@ void fillHoles(ItemBuffer& items, HoleFill fill);
 // linkItems, removeCracks, fillHoles: the whole hole pass of one row.
 void resolveHoles(ItemBuffer& items, HoleFill fill);
 
-// removeCracks, fillHoles: the hole pass after scatterItems, which wrote the links.
+// removeCracks, fillHoles: the hole pass after scatterItems, which wrote the links (implied
+// chains allowed: their bins are not read).
 void resolveScatteredHoles(ItemBuffer& items, HoleFill fill);
 
 }  // namespace s3d

@@ -1,12 +1,13 @@
 #pragma once
-// The per-scanline item buffer (one per task, reused row after row). Bins cover output
-// pixels -1 .. W (guard bins on both sides so the raster can bracket the frame edges) and
-// are stored at index bin + 1. An item is a structure-of-arrays entry: where it landed
-// (newX, output pixels), where it came from (oldX, source pixels), its depth-test key
-// (smaller is nearer, +inf = empty bin), this eye's shift k*d, its PixelClass, and whether
-// it is connected to the next bin's item (the raster interpolates only across links).
-// A bin's class is stored only when a fill writes it: an occupied bin is Source unless a
-// fill said otherwise, an empty bin (key = +inf) is Empty whatever cls holds (binClass).
+// The per-scanline item buffer (one per task, reused row after row) and the scatter that fills
+// it (docs/item_buffer.md). Bins cover output pixels -1 .. W (guard bins on both sides so the
+// raster can bracket the frame edges) and are stored at index bin + 1. An item is a
+// structure-of-arrays entry: where it landed (newX, output pixels), where it came from (oldX,
+// source pixels), its depth-test key (smaller is nearer, kEmptyKey = empty bin), this eye's
+// shift k*d, its PixelClass, and whether it is connected to the next bin's item (the raster
+// interpolates only across links). A bin's class is stored only when a fill writes it: an
+// occupied bin is Source unless a fill said otherwise, an empty bin is Empty whatever cls
+// holds (binClass).
 
 #include <cstdint>
 #include <limits>
@@ -15,6 +16,9 @@
 #include "stereo/reproject.h"
 
 namespace s3d {
+
+// The key of an empty bin, and of a source pixel never to be scattered.
+inline constexpr float kEmptyKey = std::numeric_limits<float>::infinity();
 
 // floor() as an int for |v| < 2^31, in operations SSE2 vectorizes (truncate, then step down
 // where truncation rounded up): baseline x86-64 has no vector floor instruction.
@@ -30,12 +34,10 @@ inline constexpr int kLinkPadding = 16;
 // of four pixels past the end of a range and discards the extra ones.
 inline constexpr int kRasterPadding = 4;
 
-// Bins [first, last] that the scatter did not write (scatterItems with implyChains): they
-// hold source pixels src .. src + last - first, consecutive, with one shift, landing at
-// float(src + j) + origin + shift (origin = 0.5 - marginPx), keys from the source row; every
-// pair with a bin among them (first - 1 .. last - 1) is linked and `same`. At least
-// kChainMargin bins of the same chain on both sides are written, so that the hole pass and
-// the raster, which skip the implied pairs, never read an implied bin.
+// Bins [first, last] that the scatter did not write (scatterItems with implyChains): source
+// pixels src .. src + last - first of one shift, consecutive, with kChainMargin written bins of
+// the same chain on both sides. The invariant and the functions that read around them:
+// implied_chains.h.
 struct ImpliedChain {
   int first = 0, last = -1;
   int src = 0;
@@ -55,7 +57,8 @@ struct ItemBuffer {
   // old x is the new x minus one constant, so the raster samples it with one weight.
   std::vector<float> same;
   std::vector<int32_t> touched;   // pairs whose links the scatter has to test in full
-  // Long chains the scatter left implied (ImpliedChain), ascending and disjoint.
+  // Long chains the scatter left implied (ImpliedChain), ascending and disjoint; read them
+  // through implied_chains.h.
   std::vector<ImpliedChain> implied;
   // Hole pass scratch: the pairs without a link, ascending, in the first unlinkedCount
   // entries (the vector keeps the size of a row's pairs: no push_back per entry).
@@ -65,35 +68,30 @@ struct ItemBuffer {
 
 // The class of bin j.
 inline PixelClass binClass(const ItemBuffer& items, int j) {
-  return items.key[size_t(j)] < std::numeric_limits<float>::infinity() ? PixelClass(items.cls[size_t(j)])
-                                                                         : PixelClass::Empty;
+  return items.key[size_t(j)] < kEmptyKey ? PixelClass(items.cls[size_t(j)]) : PixelClass::Empty;
 }
 
 // Resizes to W + 2 bins (plus kRasterPadding and kLinkPadding), leaving contents stale.
 void sizeItems(ItemBuffer& items, int outWidth);
 
-// Resizes to W + 2 bins and empties every bin (key = +inf, class Source). Links and `same`
+// Resizes to W + 2 bins and empties every bin (kEmptyKey, class Source). Links and `same`
 // are left stale: scatterItems or linkItems writes all of them.
 void clearItems(ItemBuffer& items, int outWidth);
 
 // Scatters one source row: source pixel i (center i + 0.5) lands at
 // x' = i + 0.5 - marginPx + k * dPx[i] and wins its bin floor(x') if its key is smaller
 // than the bin's (ties keep the leftmost source pixel). Positions outside [-1, W + 1)
-// go nowhere; so do pixels with key = +inf. Every other bin is left empty (no clearItems
+// go nowhere; so do pixels with key kEmptyKey. Every other bin is left empty (no clearItems
 // needed first; positions of empty bins stay stale). Also writes every link and `same`, exactly as
 // linkItems (hole_fill.h) would: most of a row lands as runs of consecutive source pixels on
 // consecutive bins, whose links follow from the shift step alone; only the pairs at run ends
 // and around the bins the depth test decided get the full test.
-// keysFinite: the caller promises that no key is +inf (keysAlwaysFinite of the depth kind);
+// keysFinite: the caller promises that no key is kEmptyKey (keysAlwaysFinite of the depth kind);
 // the same result, without the per-pixel never-scattered test.
 // implyChains: long chains of one shift go to items.implied instead of their bins (only for
-// consumers that skip them: resolveScatteredHoles and rasterSampleRow); without it every bin
-// is written and items.implied is empty.
+// consumers that skip them: resolveScatteredHoles and rasterSampleRow; others call
+// writeImpliedChains first); without it every bin is written and items.implied is empty.
 void scatterItems(ItemBuffer& items, const float* dPx, const float* key, int srcWidth,
                   int marginPx, float k, bool keysFinite = false, bool implyChains = false);
-
-// Writes the implied bins of every chain in items.implied, as the scatter would have, and
-// empties the list. key: the source row's keys given to scatterItems; marginPx as given there.
-void writeImpliedChains(ItemBuffer& items, const float* key, int marginPx);
 
 }  // namespace s3d

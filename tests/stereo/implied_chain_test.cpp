@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "stereo/hole_fill.h"
+#include "stereo/implied_chains.h"
 #include "stereo/item_buffer.h"
 #include "stereo/raster.h"
 #include "tests/stereo/vector_widths.h"
@@ -51,7 +52,7 @@ Row randomRow(std::mt19937& rng, int trial, bool withNever) {
 }
 
 TEST(ImpliedChains, WrittenOutAreTheBinsAFullScatterWrites) {
-  test::atBothVectorWidths([] {
+  test::atEveryVectorWidth([] {
     std::mt19937 rng(11);
     long impliedBins = 0, allBins = 0;
     for (int trial = 0; trial < 200; ++trial) {
@@ -64,6 +65,8 @@ TEST(ImpliedChains, WrittenOutAreTheBinsAFullScatterWrites) {
         scatterItems(full, r.d.data(), r.key.data(), r.srcW, r.margin, k, keysFinite, false);
         scatterItems(lazy, r.d.data(), r.key.data(), r.srcW, r.margin, k, keysFinite, true);
         ASSERT_TRUE(full.implied.empty());
+        ASSERT_EQ(validateItems(full, r.key, r.margin), "") << "trial " << trial << " k " << k;
+        ASSERT_EQ(validateItems(lazy, r.key, r.margin), "") << "trial " << trial << " k " << k;
         for (const ImpliedChain& c : lazy.implied) impliedBins += c.last - c.first + 1;
         allBins += r.outW + 2;
         writeImpliedChains(lazy, r.key.data(), r.margin);
@@ -93,7 +96,7 @@ TEST(ImpliedChains, WrittenOutAreTheBinsAFullScatterWrites) {
 // exact fraction is 1 - 3 * 2^-16: below the rounding step of [512, 1024), above that of
 // [1024, 2048)): a full scatter skips one bin there, so no implied chain may span it.
 TEST(ImpliedChains, EndWhereRoundingSkipsABin) {
-  test::atBothVectorWidths([] {
+  test::atEveryVectorWidth([] {
     Row r;
     r.srcW = r.outW = 1600;
     const float d = 1.f - 3.f * 0x1p-15f;  // k * d + 0.5 = 1 - 3 * 2^-16
@@ -119,6 +122,54 @@ TEST(ImpliedChains, EndWhereRoundingSkipsABin) {
         ASSERT_EQ(lazy.newX[size_t(j)], full.newX[size_t(j)]) << "bin " << j;
       }
     }
+  });
+}
+
+// validateItems finds each way a chain can break: a margin bin changed (every array of an
+// item), a margin pair unlinked, the chain's shift or extent changed, chains overlapping, and
+// a written pair's flags that its bins do not give.
+TEST(ImpliedChains, ValidatorFindsABrokenChain) {
+  test::atEveryVectorWidth([] {
+    Row r;
+    r.srcW = r.outW = 400;
+    r.d.resize(size_t(r.srcW));
+    r.key.resize(size_t(r.srcW));
+    for (int x = 0; x < r.srcW; ++x) {  // two long runs of one parallax, a depth edge between them
+      r.d[size_t(x)] = x < 200 ? 2.f : 6.f;
+      r.key[size_t(x)] = -r.d[size_t(x)];
+    }
+    ItemBuffer good;
+    sizeItems(good, r.outW);
+    scatterItems(good, r.d.data(), r.key.data(), r.srcW, 0, 0.5f, true, true);
+    ASSERT_EQ(good.implied.size(), 2u);
+    ASSERT_EQ(validateItems(good, r.key, 0), "");
+    const ImpliedChain c = good.implied[0];
+    const size_t left = size_t(c.first - 3), right = size_t(c.last + kChainMargin);  // margin bins
+    auto broken = [&](auto&& breakIt) {
+      ItemBuffer it = good;
+      breakIt(it);
+      return validateItems(it, r.key, 0);
+    };
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.key[left] = -1.f; }), "");
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.newX[right] += 0x1p-10f; }), "");
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.oldX[left] += 1.f; }), "");
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.shift[right] = -it.shift[right]; }), "");
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.cls[left] = uint8_t(PixelClass::Rounding); }), "");
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.key[right] = kEmptyKey; }), "");
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.link[size_t(c.first - 2)] = it.same[size_t(c.first - 2)] = 0.f; }), "");
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.same[size_t(c.last)] = 0.f; }), "");
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.implied[0].shift += 0.25f; }), "");
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.implied[0].src += 1; }), "");
+    // Either chain grown until a margin reaches the empty bin at the depth edge.
+    int gap = c.last;
+    while (good.key[size_t(gap)] < kEmptyKey) ++gap;
+    ASSERT_LT(gap, good.implied[1].first);
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.implied[0].last = gap - kChainMargin; }), "");
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.implied[1].first = gap + kChainMargin; }), "");
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.implied[1].first = it.implied[0].last + kChainMargin; }), "");
+    EXPECT_NE(broken([&](ItemBuffer& it) { std::swap(it.implied[0], it.implied[1]); }), "");
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.link[5] = 0.f; }), "");  // away from the chains
+    EXPECT_NE(broken([&](ItemBuffer& it) { it.same[size_t(r.outW + 1)] = 1.f; }), "");  // the last pair
   });
 }
 
@@ -158,7 +209,7 @@ bool sameBits(const std::vector<float>& a, const std::vector<float>& b) {
 }
 
 TEST(ImpliedChains, ChangeNoOutputBitOfARow) {
-  test::atBothVectorWidths([] {
+  test::atEveryVectorWidth([] {
     std::mt19937 rng(12);
     std::uniform_real_distribution<float> u(0.f, 1.f);
     size_t implied = 0;

@@ -39,7 +39,7 @@ ItemBuffer plainScatter(const std::vector<float>& d, const std::vector<float>& k
 
 // Random rows: flat and sloped runs, depth edges both ways (overlaps the depth test decides),
 // parallax beyond the frame, pixels never scattered, widths that are not multiples of 4;
-// scattered with the vector loops of one width (simd.h).
+// scattered with the vector loop of one width (stereo/simd/isa.h).
 void scatterRandomRows() {
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> segLen(1, 30), level(-80, 80), slope(-3, 3), roll(0, 9);
