@@ -9,7 +9,7 @@ function(s3d_test_exe name folder)
     add_executable(${name} ${sources})
     target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
-      S3D_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+      S3D_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
       S3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     if(TARGET s3d)
       target_compile_definitions(${name} PRIVATE S3D_BINARY="$<TARGET_FILE:s3d>")

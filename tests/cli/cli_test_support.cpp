@@ -1,19 +1,18 @@
 #include "cli_test_support.h"
 
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
+#include "tests/temp_path.h"
+
 namespace s3d::test {
 namespace {
 
-fs::path logRoot() {
-  return fs::temp_directory_path() / ("s3d_cli_logs." + std::to_string(::getpid()));
-}
+fs::path logRoot() { return tempPath("s3d_cli_logs"); }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -62,11 +61,10 @@ std::vector<std::string> filesBelow(const fs::path& dir) {
   return files;
 }
 
+fs::path testTempDir(const std::string& name) { return tempPath("s3d_cli_tests/" + name); }
+
 void CliTest::SetUp() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  // The pid keeps two test runs on one machine (two build folders) out of each other's files.
-  dir_ = fs::temp_directory_path() / "s3d_cli_tests" /
-         (std::string(info->test_suite_name()) + "." + info->name() + "." + std::to_string(::getpid()));
+  dir_ = currentTestTempPath("s3d_cli_tests/");
   fs::remove_all(dir_);
   fs::create_directories(dir_);
 }

@@ -30,8 +30,11 @@ std::string q(const fs::path& p);
 // All regular files below `dir` (relative paths, sorted); empty when dir does not exist.
 std::vector<std::string> filesBelow(const fs::path& dir);
 
-// A test's own folder: <tmp>/s3d_cli_tests/<suite>.<test>, emptied first, removed after a
-// passing test (kept for looking at after a failure).
+// <tmp>/s3d_cli_tests/<name>.<pid> (tests/temp_path.h); nothing is created.
+fs::path testTempDir(const std::string& name);
+
+// A test's own folder: testTempDir("<suite>.<test>") (currentTestTempPath), emptied first,
+// removed after a passing test (kept for looking at after a failure).
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override;

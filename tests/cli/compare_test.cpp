@@ -1,7 +1,7 @@
 // End-to-end tests of `s3d compare`: per-class rows from the diagnostics of `s3d convert`, with
 // analytic expectations (a truth that differs from the synthesized eye only on its
 // disocclusion pixels); the JSON and heat-map outputs; the display and linear scales; errors;
-// and the real Middlebury pairs where ../shared/data holds them.
+// and the real Middlebury pairs (tests/data/middlebury).
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -236,9 +236,9 @@ TEST_F(Compare, BadInputsFailNamingTheFileAndFrame) {
 // the right view by the same warp (nearest filter, holes left empty = not visible), and
 // intersected with the source class of the synthesized eye.
 TEST(CompareMiddlebury, SynthesizedRightViewMatchesTheRealOneOnVisiblePixels) {
-  const fs::path root = fs::path(S3D_SHARED_DATA) / "middlebury";
-  if (!fs::exists(root)) GTEST_SKIP() << "no Middlebury data at " << root << " (../shared/data absent)";
-  const fs::path out = fs::temp_directory_path() / "s3d_cli_tests" / "CompareMiddlebury";
+  const fs::path root = fs::path(S3D_TEST_DATA) / "middlebury";
+  ASSERT_TRUE(fs::is_directory(root)) << "no Middlebury data at " << root;
+  const fs::path out = testTempDir("CompareMiddlebury");
   fs::remove_all(out);
   int folders = 0;
   for (const auto& entry : fs::directory_iterator(root)) {
@@ -281,7 +281,7 @@ TEST(CompareMiddlebury, SynthesizedRightViewMatchesTheRealOneOnVisiblePixels) {
     EXPECT_GT(f["visible"]["psnr_db"].get<double>(), f["all"]["psnr_db"].get<double>()) << name;
     EXPECT_GT(f["visible"]["pixels"].get<long long>(), 100000) << name;
   }
-  if (folders == 0) GTEST_SKIP() << "no Middlebury folder with im2.png, im6.png, occl.png under " << root;
+  EXPECT_EQ(folders, 2) << "want cones and teddy, each with im2.png, im6.png, occl.png, under " << root;
   fs::remove_all(out);
 }
 

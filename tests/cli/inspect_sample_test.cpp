@@ -97,9 +97,9 @@ TEST_F(Sample, ConvertTakesTheRigFromTheHeader) {
 }
 
 TEST_F(Middlebury, ConesLeftViewMakesTheRightEye) {
-  const fs::path data = fs::path(S3D_SHARED_DATA) / "middlebury" / "cones";
-  if (!fs::exists(data / "im2.png") || !fs::exists(data / "disp2.png"))
-    GTEST_SKIP() << "shared data folder absent: " << data << " (needs im2.png and disp2.png)";
+  const fs::path data = fs::path(S3D_TEST_DATA) / "middlebury" / "cones";
+  for (const char* file : {"im2.png", "im6.png", "disp2.png"})
+    ASSERT_TRUE(fs::exists(data / file)) << "no " << (data / file);
   const RunResult r = runS3d("convert --color " + q(data / "im2.png") + " --depth " +
                              q(data / "disp2.png") +
                              " --depth-kind disparity --disparity-scale -0.25 --invalid-depth 0"

@@ -1,4 +1,4 @@
-// The real Middlebury pairs (../shared/data/middlebury; skipped where absent): the right view
+// The real Middlebury pairs (tests/data/middlebury): the right view
 // synthesized from the left view and its disparity, for every hole fill and raster filter
 // (and OpenCV inpainting), against a naive forward warp such as most tools do (each pixel to
 // its nearest target pixel, nearer disparity wins, holes from the background neighbour).
@@ -98,13 +98,11 @@ cv::Mat rgbOf(const cv::Mat& m) {
 }
 
 TEST(MiddleburySweep, EveryFillAndFilterAgainstANaiveForwardWarp) {
-  const fs::path root = fs::path(S3D_SHARED_DATA) / "middlebury";
-  if (!fs::exists(root)) GTEST_SKIP() << "no Middlebury data at " << root << " (../shared/data absent)";
-  int folders = 0;
+  const fs::path root = fs::path(S3D_TEST_DATA) / "middlebury";
   for (const char* name : {"cones", "teddy"}) {
     const fs::path d = root / name;
-    if (!fs::exists(d / "im2.png") || !fs::exists(d / "disp2.png") || !fs::exists(d / "occl.png")) continue;
-    ++folders;
+    for (const char* file : {"im2.png", "im6.png", "disp2.png", "occl.png"})
+      ASSERT_TRUE(fs::exists(d / file)) << "no " << (d / file);
     const Pair p = readPair(d);
     // Visible in both, in the right view: occl.png carried over by the same warp (nearest,
     // holes empty = not visible). One mask for every method.
@@ -137,7 +135,6 @@ TEST(MiddleburySweep, EveryFillAndFilterAgainstANaiveForwardWarp) {
     // Filling holes beats leaving them black.
     EXPECT_GT(ours.first, psnr["none/linear"].first + 1) << name;
   }
-  if (folders == 0) GTEST_SKIP() << "no Middlebury folder with im2.png, disp2.png, occl.png under " << root;
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 // Helpers for the io tests: a per-test temporary folder and small synthetic images.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,17 +9,17 @@
 #include <string>
 #include <vector>
 
+#include "tests/temp_path.h"
+
 namespace s3d::test {
 
-// A fresh folder under the system temp dir, named after the running test; removed at the end.
+// A fresh folder under the system temp dir, named after the running test and the process
+// (currentTestTempPath); removed at the end.
 struct TestDir {
   std::filesystem::path path;
 
   TestDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path = std::filesystem::temp_directory_path() /
-           ("s3d_io_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-            std::to_string(::getpid()));
+    path = currentTestTempPath("s3d_io_");
     std::filesystem::remove_all(path);
     std::filesystem::create_directories(path);
   }

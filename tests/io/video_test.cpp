@@ -179,11 +179,12 @@ TEST_P(VideoSeek, SeekThenReadReturnsExactlyThatFrame) {
   const std::string path = dir.file(std::string("levels") + c.extension);
   const int frames = 40;
   const cv::Size size(64, 64);  // top half: frame level; bottom: a moving bar for motion
+  // Debian 12's libavcodec59 encodes all four; a build without one fails, not skips.
   cv::VideoWriter probe;
-  if (!probe.open(dir.file(std::string("probe") + c.extension), cv::CAP_FFMPEG,
-                  cv::VideoWriter::fourcc(c.codec[0], c.codec[1], c.codec[2], c.codec[3]), 25,
-                  size))
-    GTEST_SKIP() << c.codec << " is not writable here";
+  ASSERT_TRUE(probe.open(dir.file(std::string("probe") + c.extension), cv::CAP_FFMPEG,
+                         cv::VideoWriter::fourcc(c.codec[0], c.codec[1], c.codec[2], c.codec[3]), 25,
+                         size))
+      << c.codec << " is not writable here: OpenCV's FFmpeg has no such encoder";
   probe.release();
   writeVideo(path, c.codec, 25, size, true, frames, [&](int k) {
     cv::Mat m(size, CV_8UC3, cv::Scalar::all(10 + 6 * k));

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "tests/temp_path.h"
+
 namespace s3d {
 namespace {
 
@@ -258,7 +260,7 @@ TEST(ClipParser, LoadClipNamesAMissingFile) {
 }
 
 TEST(ClipParser, LoadClipNamesTheFileInParseErrors) {
-  const std::filesystem::path p = std::filesystem::temp_directory_path() / "s3d_clip_parser_test_bad.json";
+  const std::filesystem::path p = test::tempPath("s3d_clip_parser_test_bad", ".json");
   {
     std::ofstream(p) << "{\"frames\": 3}";
   }

@@ -10,7 +10,8 @@
 #include <limits>
 #include <fstream>
 #include <random>
-#include <unistd.h>
+
+#include "tests/temp_path.h"
 
 namespace s3d {
 namespace {
@@ -69,7 +70,7 @@ TEST(ColorLut, AnImageIsGradedExactlyAsItsPixelsOneByOne) {
 }
 
 TEST(ColorLut, CubeFileWithTooFewEntriesNamesTheFileAndLine) {
-  const std::filesystem::path f = std::filesystem::temp_directory_path() / ("s3d_lut_" + std::to_string(::getpid()) + ".cube");
+  const std::filesystem::path f = test::tempPath("s3d_lut", ".cube");
   {
     std::ofstream o(f);
     o << "TITLE \"x\"\nLUT_3D_SIZE 2\n0 0 0\n1 0 0\n0 1 0\n";
@@ -95,7 +96,7 @@ TEST(ColorLut, CubeFileWithTooFewEntriesNamesTheFileAndLine) {
 }
 
 TEST(ColorLut, CubeFileOfTheIdentityReadsAsTheIdentity) {
-  const std::filesystem::path f = std::filesystem::temp_directory_path() / ("s3d_lut_id_" + std::to_string(::getpid()) + ".cube");
+  const std::filesystem::path f = test::tempPath("s3d_lut_id", ".cube");
   {
     std::ofstream o(f);
     o << "# identity\nLUT_3D_SIZE 3\n";

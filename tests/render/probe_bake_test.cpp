@@ -15,7 +15,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
+
+#include "tests/temp_path.h"
 
 namespace s3d {
 namespace {
@@ -63,8 +64,7 @@ const Baked& baked() {
 }
 
 std::filesystem::path freshDir(const std::string& name) {
-  const std::filesystem::path d =
-      std::filesystem::temp_directory_path() / ("s3d_probe_" + name + "_" + std::to_string(::getpid()));
+  const std::filesystem::path d = test::tempPath("s3d_probe_" + name);
   std::filesystem::remove_all(d);
   return d;
 }

@@ -8,9 +8,9 @@
 #include <tbb/global_control.h>
 
 #include <filesystem>
-#include <unistd.h>
 
 #include "small_clip.h"
+#include "tests/temp_path.h"
 
 namespace s3d {
 namespace {
@@ -69,7 +69,7 @@ TEST(Lightmap, BakeIsIdenticalForOneAndTwoThreads) {
 }
 
 TEST(LightmapCache, RoundTripsAndIsKeyedByTheSceneContent) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("s3d_lmcache_" + std::to_string(::getpid()));
+  const std::filesystem::path dir = test::tempPath("s3d_lmcache");
   std::filesystem::remove_all(dir);
   const Scene s = boxOnGround();
   const SceneMeshes m = buildMeshes(s);
