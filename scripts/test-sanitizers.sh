@@ -8,7 +8,8 @@
 # there fails the run, whatever ctest said. Third-party findings are suppressed in
 # scripts/lsan.supp and scripts/ubsan.supp, each with its reason.
 # The farm test (Slurm) is left out unless S3D_SANITIZE_FARM=1: it runs the same convert path
-# the cli tests run, on a cluster it would first have to install.
+# the cli tests run, on a cluster it would first have to install. A skipped test that
+# tests/expected_skips.txt does not list fails the run (scripts/check-skips.sh).
 # Usage: scripts/test-sanitizers.sh [extra ctest arguments, e.g. -R Hdr]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -46,7 +47,10 @@ cmake --build "$build" -j"$(nproc)" --target "${targets[@]}"
 labels=()
 [ "${S3D_SANITIZE_FARM:-0}" = 1 ] || labels=(-LE farm)
 status=0
-ctest --test-dir "$build" --output-on-failure -j2 "${labels[@]}" "$@" || status=$?
+junit=$root/$build/ctest-junit.xml
+rm -f "$junit"
+ctest --test-dir "$build" --output-on-failure -j2 --output-junit "$junit" "${labels[@]}" "$@" || status=$?
+bash scripts/check-skips.sh "$junit" || status=1
 
 if compgen -G "$logs/*" >/dev/null; then
   echo "test-sanitizers: sanitizer reports in $logs:" >&2

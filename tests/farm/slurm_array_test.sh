@@ -5,8 +5,10 @@
 #  2. a task stopped mid-chunk and requeued (scontrol requeue: Slurm kills it and runs it again)
 #     finishes its chunk with --resume: the frames it had written are kept, not rewritten, and the
 #     chunk's files are again byte-identical to the single run's.
-# Usage: slurm_array_test.sh PATH/TO/s3d. Exit 0 pass, 1 fail, 77 skip (Slurm cannot run here:
-# not root, or packages missing and not installable; SLURM_TEST_INSTALL=0 forbids installing).
+# Usage: slurm_array_test.sh PATH/TO/s3d. Exit 0 pass, 1 fail, 77 skip. It skips only where Slurm
+# cannot run at all: not root, or the packages missing and not installable (SLURM_TEST_INSTALL=0
+# forbids installing); tests/expected_skips.txt allows that skip. Where Slurm is installed, daemons
+# that do not come up fail the test, with their logs.
 set -euo pipefail
 
 if [ $# -ne 1 ] || [ ! -x "$1" ]; then
@@ -52,7 +54,7 @@ if ! why=$(slurm_cluster_usable); then
   exit 77
 fi
 
-work=$(mktemp -d "${TMPDIR:-/tmp}/s3d-farm.XXXXXX")
+work=$(mktemp -d "${TMPDIR:-/tmp}/s3d-farm.$$.XXXXXX")
 chmod 755 "$work"  # the cluster's munged runs as user munge and must reach its socket in here
 on_exit() {
   local rc=$?
@@ -90,9 +92,8 @@ phase_done "rendered $frame_count input frames"
 phase_done "converted in one process (and one chunk)"
 
 if ! slurm_cluster_start "$work/cluster" >"$work/logs/cluster-start.log" 2>&1; then
-  cat "$work/logs/cluster-start.log"
-  echo "farm-test: SKIP: the Slurm daemons did not start (logs above)"
-  exit 77
+  cat "$work/logs/cluster-start.log" >&2
+  fail "Slurm is installed but its daemons did not come up (their logs follow)"
 fi
 phase_done "started munged, slurmctld, slurmd"
 

@@ -8,15 +8,19 @@
 #
 # Sourced (functions; every client call has a timeout, every wait a deadline):
 #   slurm_cluster_usable            0 if the cluster can run here (installs the packages when root
-#                                   and SLURM_TEST_INSTALL is not 0), else prints why, returns 1
+#                                   and SLURM_TEST_INSTALL is not 0), else prints why, returns 1:
+#                                   only not root or Slurm not installed (nor installable)
 #   slurm_cluster_start DIR         starts the daemons with everything under DIR (created), exports
-#                                   SLURM_CONF, returns once the node is idle (1 on failure)
+#                                   SLURM_CONF, returns once the node is idle; 1 on failure (a
+#                                   daemon exited or the node never became idle): then print
+#                                   slurm_cluster_logs
 #   slurm_cluster_stop              cancels the cluster's jobs, stops the daemons by pid; idempotent
 #   slurm_wait_gone JOBID SECONDS   waits until squeue no longer lists the job (1 on timeout)
 #   slurm_task_states JOBID         one line per array task: TASK_ID STATE EXIT_CODE
 #   slurm_cluster_logs              prints the tail of each daemon's log (for failures)
 # Run directly, `bash slurm_cluster.sh COMMAND [ARGS...]` starts a cluster in a temporary folder,
-# runs COMMAND with SLURM_CONF pointing at it, stops the cluster and exits with COMMAND's code.
+# runs COMMAND with SLURM_CONF pointing at it, stops the cluster and exits with COMMAND's code
+# (77 where the cluster cannot run here, 1 if its daemons do not come up).
 
 SLURM_CLUSTER_DIR=""
 SLURM_CLUSTER_PIDS=()  # daemons this shell started, stopped in reverse order
@@ -117,7 +121,6 @@ slurm_cluster_start() {
   SLURM_CLUSTER_PIDS+=($!)
   if ! _slurm_poll 10 test -S "$sock"; then
     echo "slurm_cluster: munged did not create its socket within 10 s" >&2
-    slurm_cluster_logs >&2
     return 1
   fi
 
@@ -166,11 +169,27 @@ EOF
   SLURM_CLUSTER_PIDS+=($!)
   slurmd -D >"$dir/log/slurmd.log" 2>&1 &
   SLURM_CLUSTER_PIDS+=($!)
-  if ! _slurm_poll 30 _slurm_node_idle; then
-    echo "slurm_cluster: the node did not become idle within 30 s" >&2
-    slurm_cluster_logs >&2
-    return 1
-  fi
+  local deadline=$((SECONDS + 30)) i
+  until _slurm_node_idle; do
+    # A daemon that exited (bad config, port taken) never comes back: fail now, not in 30 s.
+    for i in 0 1 2; do
+      if ! _slurm_alive "${SLURM_CLUSTER_PIDS[i]}"; then
+        echo "slurm_cluster: $(_slurm_daemon_name "$i") exited while the node came up" >&2
+        return 1
+      fi
+    done
+    if [ "$SECONDS" -ge "$deadline" ]; then
+      echo "slurm_cluster: the node did not become idle within 30 s" >&2
+      return 1
+    fi
+    sleep 0.2
+  done
+}
+
+# The daemon at index $1 of SLURM_CLUSTER_PIDS (started in this order).
+_slurm_daemon_name() {
+  local names=(munged slurmctld slurmd)
+  echo "${names[$1]}"
 }
 
 slurm_cluster_stop() {
@@ -229,8 +248,8 @@ slurm_cluster_logs() {
   local f
   for f in "$SLURM_CLUSTER_DIR"/log/*; do
     [ -s "$f" ] || continue
-    echo "--- $f (last 20 lines)"
-    tail -n 20 "$f"
+    echo "--- $f (last 40 lines)"
+    tail -n 40 "$f"
   done
 }
 
@@ -240,11 +259,17 @@ if [ "${BASH_SOURCE[0]}" = "$0" ]; then
     echo "usage: $0 COMMAND [ARGS...]  (runs COMMAND against a private single-node cluster)" >&2
     exit 2
   fi
-  slurm_cluster_usable || exit 77
-  dir=$(mktemp -d "${TMPDIR:-/tmp}/slurm-cluster.XXXXXX")
+  if ! why=$(slurm_cluster_usable); then
+    echo "$why" >&2
+    exit 77
+  fi
+  dir=$(mktemp -d "${TMPDIR:-/tmp}/slurm-cluster.$$.XXXXXX")
   trap 'slurm_cluster_stop; rm -rf "$dir"' EXIT
   trap 'exit 130' INT TERM
-  slurm_cluster_start "$dir"
+  if ! slurm_cluster_start "$dir"; then
+    slurm_cluster_logs >&2
+    exit 1
+  fi
   rc=0
   "$@" || rc=$?
   exit "$rc"
