@@ -1,6 +1,6 @@
 #pragma once
 // A slow, obvious per-pixel reference of the item-buffer reprojector, written from the
-// algorithm's description (../shared/DESIGN.md) in double precision with one struct per
+// algorithm's description (docs/item_buffer.md) in double precision with one struct per
 // item and linear searches, to check the fast structure-of-arrays kernel against.
 
 #include <opencv2/core.hpp>
