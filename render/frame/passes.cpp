@@ -74,9 +74,9 @@ struct FrameRun {
   const FrameSettings& s;
   AdaptationState& adaptation;
   const SceneLighting* lighting;
-  ExposureSettings exposure{};  // this frame's (frameViewSettings)
-  ViewSettings view{};        // every view's; the shadow and probe passes attach their results
-  cv::Mat shown{};            // the center buffer without its overscan margins (from Exposure on)
+  ExposureSettings exposure{};       // this frame's (frameViewSettings)
+  ViewSettings view{};               // every view's; the shadow and probe passes attach their results
+  cv::Mat shown{};                   // the center buffer without its overscan margins (from Exposure on)
   const cv::Mat* hdr = nullptr;      // the post chain's HDR image: `shown` or its motion-blurred copy
   bool exposed = false;              // out.postScratch.exposed holds *hdr times the exposure
   const cv::Mat* display = nullptr;  // the display-encoded image so far (from ToneMap on)
