@@ -33,10 +33,4 @@ void atEveryVectorWidth(Body body) {
   }
 }
 
-// The former name, until implied_chain_test.cpp, its last caller, is committed renamed.
-template <class Body>
-void atBothVectorWidths(Body body) {
-  atEveryVectorWidth(body);
-}
-
 }  // namespace s3d::test
