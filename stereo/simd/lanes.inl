@@ -50,8 +50,26 @@ S3D_TARGET inline F select(I m, F a, F b) { return m ? a : b; }
 S3D_TARGET inline I select(I m, I a, I b) { return m ? a : b; }
 // minps / maxps: the second operand where the first is not strictly smaller (larger), so
 // NaNs and signed zeros come out as from std::min(b, a) / std::max(b, a).
-S3D_TARGET inline F min(F a, F b) { return select(a < b, a, b); }
-S3D_TARGET inline F max(F a, F b) { return select(a > b, a, b); }
+// The instructions themselves: GCC lowers the selects to a compare and masks (SSE2 has no
+// blend), two or three instructions for one.
+S3D_TARGET inline F min(F a, F b) {
+#if S3D_LANES == 4
+  return F(_mm_min_ps(__m128(a), __m128(b)));
+#elif S3D_LANES == 8
+  return F(_mm256_min_ps(__m256(a), __m256(b)));
+#else  // the masked form: GCC 12 warns on the undefined source of _mm512_min_ps
+  return F(_mm512_mask_min_ps(__m512(a), __mmask16(0xffff), __m512(a), __m512(b)));
+#endif
+}
+S3D_TARGET inline F max(F a, F b) {
+#if S3D_LANES == 4
+  return F(_mm_max_ps(__m128(a), __m128(b)));
+#elif S3D_LANES == 8
+  return F(_mm256_max_ps(__m256(a), __m256(b)));
+#else
+  return F(_mm512_mask_max_ps(__m512(a), __mmask16(0xffff), __m512(a), __m512(b)));
+#endif
+}
 S3D_TARGET inline F abs(F v) { return asF(asI(v) & 0x7fffffff); }
 
 // Truncation toward zero (cvttps2dq) and conversion back.
@@ -74,8 +92,8 @@ S3D_TARGET inline bool any(I m) { return bits(m) != 0u; }
 // Lane q of the result is lane q - 1 of v, lane 0 is the last lane of before (a shift by
 // one lane across two vectors: pixel x's left neighbour when v holds pixels x ..).
 S3D_TARGET inline F shiftInLast(F before, F v) {
-#if S3D_LANES == 4
-  return __builtin_shufflevector(before, v, 3, 4, 5, 6);
+#if S3D_LANES == 4  // byte shifts: GCC turns the shuffle into six shuffles and copies
+  return asF(I(_mm_or_si128(_mm_slli_si128(__m128i(asI(v)), 4), _mm_srli_si128(__m128i(asI(before)), 12))));
 #elif S3D_LANES == 8
   return __builtin_shufflevector(before, v, 7, 8, 9, 10, 11, 12, 13, 14);
 #else
