@@ -7,8 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cli/commands.h"
-#include "cli/huge_page_allocator.h"
+#include "cli/commands/commands.h"
+#include "cli/pipeline/huge_page_allocator.h"
 
 int main(int argc, char** argv) {
   cv::Mat::setDefaultAllocator(s3d::cli::hugePageAllocator());

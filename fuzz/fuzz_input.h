@@ -55,8 +55,8 @@ struct Input {
   }
 };
 
-// A rig in the domain that `s3d convert` admits (cli/stereo_options.cpp checks the same), or
-// nullopt: inputs outside it are rejected by the command line before any decoding.
+// A rig in the domain that `s3d convert` admits (cli/pipeline/stereo_options.cpp checks the
+// same), or nullopt: inputs outside it are rejected by the command line before any decoding.
 inline std::optional<StereoRig> rigFrom(Input& in) {
   StereoRig r;
   r.focalPx = in.value();

@@ -10,10 +10,10 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "cli/compare_input.h"
-#include "cli/render_output.h"
+#include "cli/pipeline/compare_input.h"
+#include "cli/pipeline/render_output.h"
+#include "cli/pipeline/stereo_options.h"
 #include "cli/report/inpaint_holes.h"
-#include "cli/stereo_options.h"
 #include "io/image_io.h"
 #include "io/sequence.h"
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/error_classes.h"
+#include "cli/pipeline/error_classes.h"
 #include "cli/report/sweep.h"
 #include "render/frame/render_frame.h"
 #include "render/scene/frame_scene.h"

@@ -59,23 +59,26 @@ cv::Size textSize(const std::string& s, double scale) {
   return cv::getTextSize(s, kFont, scale, 1, &base);
 }
 
-}  // namespace
+// The plot area's edges in the picture: margins for the tick values, title, labels and legend.
+struct PlotArea {
+  int left = 0, top = 0, right = 0, bottom = 0;
+};
 
-cv::Mat errorTimePlot(const std::vector<PlotPoint>& points, const std::string& title, const std::string& xLabel,
-                      const std::string& yLabel, int width, int height) {
+PlotArea plotArea(int width, int height) { return {90, 70, width - 40, height - 70}; }
+
+void checkPoints(const std::vector<PlotPoint>& points) {
   if (points.empty()) throw std::invalid_argument("errorTimePlot: no points");
   for (const PlotPoint& p : points)
     if (!(p.timeMs > 0) || !std::isfinite(p.timeMs) || !std::isfinite(p.quality))
       throw std::invalid_argument("errorTimePlot: point '" + p.label + "' has a time that is not finite and > 0 "
                                   "or a quality that is not finite");
-  cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
-  const int left = 90, right = 40, top = 70, bottom = 70;
+}
 
-  Axis x, y;
+// x: logarithmic when the times span more than a factor 4, padded either way.
+Axis timeAxis(const std::vector<PlotPoint>& points, const PlotArea& f) {
   auto [tMin, tMax] = std::minmax_element(points.begin(), points.end(),
                                           [](const PlotPoint& a, const PlotPoint& b) { return a.timeMs < b.timeMs; });
-  auto [qMin, qMax] = std::minmax_element(points.begin(), points.end(),
-                                          [](const PlotPoint& a, const PlotPoint& b) { return a.quality < b.quality; });
+  Axis x;
   x.log = tMax->timeMs > 4 * tMin->timeMs;
   if (x.log) {
     x.lo = tMin->timeMs / 1.25;
@@ -85,52 +88,93 @@ cv::Mat errorTimePlot(const std::vector<PlotPoint>& points, const std::string& t
     x.lo = std::max(0.0, tMin->timeMs - pad);
     x.hi = tMax->timeMs + pad;
   }
-  // Points far below the best (an unfilled hole fill, say) would squeeze the rest into a line:
-  // the range ends kMaxSpan below the best, and such points sit on the bottom edge, marked.
+  x.p0 = f.left;
+  x.p1 = f.right;
+  return x;
+}
+
+// y: points far below the best (an unfilled hole fill, say) would squeeze the rest into a
+// line, so the range ends kMaxSpan below the best; such points sit on the bottom edge.
+Axis qualityAxis(const std::vector<PlotPoint>& points, const PlotArea& f) {
+  auto [qMin, qMax] = std::minmax_element(points.begin(), points.end(),
+                                          [](const PlotPoint& a, const PlotPoint& b) { return a.quality < b.quality; });
+  Axis y;
   const double lowest = std::max(qMin->quality, qMax->quality - kMaxSpan);
   const double qPad = std::max(0.08 * (qMax->quality - lowest), 0.1);
   y.lo = lowest - qPad;
   y.hi = qMax->quality + qPad;
-  x.p0 = left;
-  x.p1 = width - right;
-  y.p0 = height - bottom;
-  y.p1 = top;
+  y.p0 = f.bottom;
+  y.p1 = f.top;
+  return y;
+}
 
+// Grid lines with their tick values, the frame, the title and the axis labels.
+void drawAxes(cv::Mat& img, const Axis& x, const Axis& y, const PlotArea& f, const std::string& title,
+              const std::string& xLabel, const std::string& yLabel) {
   for (double v : ticks(x)) {
     const int px = int(std::lround(x.at(v)));
-    cv::line(img, {px, top}, {px, height - bottom}, kGrid);
+    cv::line(img, {px, f.top}, {px, f.bottom}, kGrid);
     const std::string s = tickText(v);
-    text(img, s, {px - textSize(s, 0.45).width / 2, height - bottom + 20}, 0.45, kInk);
+    text(img, s, {px - textSize(s, 0.45).width / 2, f.bottom + 20}, 0.45, kInk);
   }
   for (double v : ticks(y)) {
     const int py = int(std::lround(y.at(v)));
-    cv::line(img, {left, py}, {width - right, py}, kGrid);
+    cv::line(img, {f.left, py}, {f.right, py}, kGrid);
     const std::string s = tickText(v);
-    text(img, s, {left - 8 - textSize(s, 0.45).width, py + 5}, 0.45, kInk);
+    text(img, s, {f.left - 8 - textSize(s, 0.45).width, py + 5}, 0.45, kInk);
   }
-  cv::rectangle(img, {left, top}, {width - right, height - bottom}, kInk);
-  text(img, title, {left, 28}, 0.7, kInk, 2);
+  cv::rectangle(img, {f.left, f.top}, {f.right, f.bottom}, kInk);
+  text(img, title, {f.left, 28}, 0.7, kInk, 2);
   text(img, xLabel + (x.log ? " (log scale)" : ""),
-       {(left + width - right) / 2 - textSize(xLabel, 0.55).width / 2, height - 20}, 0.55, kInk);
-  text(img, yLabel, {10, top - 6}, 0.45, kInk);
+       {(f.left + f.right) / 2 - textSize(xLabel, 0.55).width / 2, img.rows - 20}, 0.55, kInk);
+  text(img, yLabel, {10, f.top - 6}, 0.45, kInk);
+}
 
+// A point's pixel; qualities below the axis are drawn at its bottom.
+cv::Point pointPixel(const PlotPoint& p, const Axis& x, const Axis& y) {
+  return cv::Point(int(std::lround(x.at(p.timeMs))), int(std::lround(y.at(std::max(p.quality, y.lo)))));
+}
+
+// The Pareto front's points joined in time order.
+void drawFrontLine(cv::Mat& img, const std::vector<PlotPoint>& points, const Axis& x, const Axis& y) {
   std::vector<const PlotPoint*> front;
   for (const PlotPoint& p : points)
     if (p.onFront) front.push_back(&p);
   std::sort(front.begin(), front.end(), [](const PlotPoint* a, const PlotPoint* b) { return a->timeMs < b->timeMs; });
-  auto pixel = [&](const PlotPoint& p) {
-    return cv::Point(int(std::lround(x.at(p.timeMs))), int(std::lround(y.at(std::max(p.quality, y.lo)))));
-  };
   for (size_t i = 1; i < front.size(); ++i)
-    cv::line(img, pixel(*front[i - 1]), pixel(*front[i]), kFrontColor, 2, cv::LINE_AA);
+    cv::line(img, pointPixel(*front[i - 1], x, y), pointPixel(*front[i], x, y), kFrontColor, 2, cv::LINE_AA);
+}
 
-  // Labels placed greedily where they overlap no label placed before (else the first spot).
+// Where a label of `size` goes beside the point at `c`: the first of six spots around it,
+// on up to four rings, that stays inside the plot and overlaps no label taken before; else
+// the first spot inside; else right of the point.
+cv::Rect placeLabel(cv::Point c, cv::Size size, const cv::Rect& inside, const std::vector<cv::Rect>& taken) {
+  cv::Rect best;
+  for (int ring = 0; ring < 4; ++ring)
+    for (auto [dx, dy] : {std::pair{12, -6}, std::pair{12, 14}, std::pair{-12 - size.width, -6},
+                          std::pair{-12 - size.width, 14}, std::pair{-size.width / 2, -14},
+                          std::pair{-size.width / 2, 24}}) {
+      const int ddy = dy + (dy < 0 ? -1 : 1) * 16 * ring;
+      const cv::Rect r(c.x + dx, c.y + ddy - size.height, size.width, size.height + 3);
+      if ((r & inside) != r) continue;
+      if (best.area() == 0) best = r;
+      bool free = true;
+      for (const cv::Rect& t : taken) free = free && (r & t).area() == 0;
+      if (free) return r;
+    }
+  if (best.area() == 0) best = cv::Rect(c.x + 12, c.y - 6 - size.height, size.width, size.height + 3);
+  return best;
+}
+
+// Each point (a disc, or a triangle on the bottom edge with its value when below the axis),
+// the default ringed, and its label.
+void drawPoints(cv::Mat& img, const std::vector<PlotPoint>& points, const Axis& x, const Axis& y, const PlotArea& f) {
   std::vector<cv::Rect> taken;
-  const cv::Rect inside(left + 2, top + 2, width - right - left - 4, height - bottom - top - 4);
+  const cv::Rect inside(f.left + 2, f.top + 2, f.right - f.left - 4, f.bottom - f.top - 4);
   for (const PlotPoint& p : points) {
-    cv::Point c = pixel(p);
+    cv::Point c = pointPixel(p, x, y);
     const bool below = p.quality < y.lo;
-    if (below) c.y = height - bottom - 8;
+    if (below) c.y = f.bottom - 8;
     if (below)
       cv::drawMarker(img, c, p.onFront ? kFrontColor : kPoint, cv::MARKER_TRIANGLE_DOWN, 12, 2, cv::LINE_AA);
     else
@@ -138,30 +182,16 @@ cv::Mat errorTimePlot(const std::vector<PlotPoint>& points, const std::string& t
     if (p.isDefault) cv::circle(img, c, 10, kDefaultColor, 2, cv::LINE_AA);
     const std::string label = below ? p.label + " (" + tickText(std::round(p.quality * 10) / 10) + ")" : p.label;
     const cv::Size ts = textSize(label, 0.42);
-    cv::Rect best;
-    bool placed = false;
-    for (int ring = 0; ring < 4 && !placed; ++ring)
-      for (auto [dx, dy] : {std::pair{12, -6}, std::pair{12, 14}, std::pair{-12 - ts.width, -6},
-                            std::pair{-12 - ts.width, 14}, std::pair{-ts.width / 2, -14}, std::pair{-ts.width / 2, 24}}) {
-        const int ddy = dy + (dy < 0 ? -1 : 1) * 16 * ring;
-        const cv::Rect r(c.x + dx, c.y + ddy - ts.height, ts.width, ts.height + 3);
-        if ((r & inside) != r) continue;
-        if (best.area() == 0) best = r;
-        bool free = true;
-        for (const cv::Rect& t : taken) free = free && (r & t).area() == 0;
-        if (free) {
-          best = r;
-          placed = true;
-          break;
-        }
-      }
-    if (best.area() == 0) best = cv::Rect(c.x + 12, c.y - 6 - ts.height, ts.width, ts.height + 3);
-    taken.push_back(best);
-    text(img, label, {best.x, best.y + ts.height}, 0.42, p.isDefault ? kDefaultColor : kInk);
+    const cv::Rect spot = placeLabel(c, ts, inside, taken);
+    taken.push_back(spot);
+    text(img, label, {spot.x, spot.y + ts.height}, 0.42, p.isDefault ? kDefaultColor : kInk);
   }
-  // Legend, in the top margin on the right.
-  const int ly = top - 14;
-  int lx = width - right - 400;
+}
+
+// The legend, in the top margin on the right.
+void drawLegend(cv::Mat& img, const PlotArea& f) {
+  const int ly = f.top - 14;
+  int lx = f.right - 400;
   cv::circle(img, {lx, ly}, 5, kFrontColor, cv::FILLED, cv::LINE_AA);
   text(img, "Pareto front", {lx + 12, ly + 5}, 0.45, kInk);
   lx += 130;
@@ -170,6 +200,20 @@ cv::Mat errorTimePlot(const std::vector<PlotPoint>& points, const std::string& t
   lx += 115;
   cv::circle(img, {lx, ly}, 9, kDefaultColor, 2, cv::LINE_AA);
   text(img, "default setting", {lx + 14, ly + 5}, 0.45, kInk);
+}
+
+}  // namespace
+
+cv::Mat errorTimePlot(const std::vector<PlotPoint>& points, const std::string& title, const std::string& xLabel,
+                      const std::string& yLabel, int width, int height) {
+  checkPoints(points);
+  cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  const PlotArea f = plotArea(width, height);
+  const Axis x = timeAxis(points, f), y = qualityAxis(points, f);
+  drawAxes(img, x, y, f, title, xLabel, yLabel);
+  drawFrontLine(img, points, x, y);
+  drawPoints(img, points, x, y, f);
+  drawLegend(img, f);
   return img;
 }
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "cli/stereo_options.h"
+#include "cli/pipeline/stereo_options.h"
 
 namespace s3d::cli {
 

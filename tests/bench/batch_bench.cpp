@@ -17,8 +17,8 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
 
-#include "cli/commands.h"
-#include "cli/huge_page_allocator.h"
+#include "cli/commands/commands.h"
+#include "cli/pipeline/huge_page_allocator.h"
 
 namespace fs = std::filesystem;
 

@@ -1,9 +1,9 @@
-// Unit tests of farm chunks (cli/chunk): shares are contiguous, disjoint, cover the list.
+// Unit tests of farm chunks (cli/pipeline/chunk): shares are contiguous, disjoint, cover the list.
 #include <gtest/gtest.h>
 
 #include <numeric>
 
-#include "cli/chunk.h"
+#include "cli/pipeline/chunk.h"
 
 namespace s3d::cli {
 namespace {

@@ -11,7 +11,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "cli/render_output.h"
+#include "cli/pipeline/render_output.h"
 #include "render/frame/render_frame.h"
 #include "render/hdr/tonemap.h"
 #include "render/scene/clip_parser.h"

@@ -5,12 +5,12 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "cli/pipeline/stereo_options.h"
 #include "cli/report/inpaint_holes.h"
 #include "cli/report/measure.h"
 #include "cli/report/pareto.h"
 #include "cli/report/plot.h"
 #include "cli/report/sweep.h"
-#include "cli/stereo_options.h"
 #include "cli_test_support.h"
 #include "diffuse_clip.h"
 #include "render/scene/clip_parser.h"

@@ -1,10 +1,12 @@
-// Unit tests of the option parsing in cli/stereo_options and cli/frame_job (no binary run).
+// Unit tests of the option parsing in cli/commands/stereo_flags, cli/pipeline/stereo_options
+// and cli/pipeline/frame_job (no binary run).
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "cli/frame_job.h"
-#include "cli/stereo_options.h"
+#include "cli/commands/stereo_flags.h"
+#include "cli/pipeline/frame_job.h"
+#include "cli/pipeline/stereo_options.h"
 
 namespace s3d::cli {
 namespace {

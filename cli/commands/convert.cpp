@@ -1,0 +1,329 @@
+// s3d convert: frames (color + depth; an image, an image sequence or a video) in, left/right
+// eyes out in the chosen layout (image files or a video), through the batch pipeline:
+// progress, a run summary, --resume, --keep-going and --chunk for a render farm.
+// Exit codes: 0 every frame done, 1 an error stopped the run (main prints it), 2 some frames
+// failed under --keep-going (each reported) and the others are done.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <numeric>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+
+#include "cli/commands/commands.h"
+#include "cli/commands/stereo_flags.h"
+#include "cli/pipeline/chunk.h"
+#include "cli/pipeline/diagnostics_output.h"
+#include "cli/pipeline/frame_input.h"
+#include "cli/pipeline/frame_job.h"
+#include "cli/pipeline/pipeline.h"
+#include "cli/pipeline/progress.h"
+#include "cli/pipeline/resume.h"
+#include "cli/pipeline/run_summary.h"
+#include "cli/pipeline/stats_json.h"
+#include "cli/pipeline/temporal_stage.h"
+#include "cli/pipeline/video_output.h"
+#include "io/sequence.h"
+
+namespace s3d::cli {
+namespace {
+
+struct ConvertOptions {
+  StereoOptions stereo;
+  TemporalOptions temporal;
+  std::string output;  // pattern: %V / %v, # / %04d; or a video file
+  std::optional<Layout> layout;
+  std::optional<PixelType> pixelType;
+  ExrCompression compression = ExrCompression::Zip;
+  std::string diagnosticsDir;
+  std::string statsPath;
+  // Batch:
+  std::optional<size_t> maxInFlight;
+  std::optional<Chunk> chunk;
+  std::string chunkText;
+  bool resume = false;
+  bool keepGoing = false;
+  std::string summaryPath;
+  bool quiet = false;
+  size_t progressEvery = 1;
+  std::string codec;
+  std::optional<double> fps;
+};
+
+int effectiveThreads() {
+  return static_cast<int>(
+      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+}
+
+// An EMA weight: a number in (0, 1].
+CLI::Validator weightCheck() {
+  return numberCheck([](double v) { return v > 0 && v <= 1; }, "a weight in (0, 1]");
+}
+
+void addTemporalOptions(CLI::App& app, TemporalOptions& t) {
+  app.add_option("--smooth-depth", t.smoothAlpha,
+                 "Smooth flickering depth over time: EMA weight of the new frame, in (0, 1] "
+                 "(in 1/z for metric depth; off by default)")
+      ->check(weightCheck());
+  auto* ac = app.add_option("--auto-convergence", t.autoPercentile,
+                            "Converge on this percentile of each frame's depth, smoothed over "
+                            "time (off by default)")
+                 ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--auto-convergence-alpha", t.autoAlpha,
+                 "EMA weight of the new frame for --auto-convergence, in (0, 1] (default 0.2)")
+      ->check(weightCheck())
+      ->needs(ac);
+  app.add_option("--auto-convergence-cut", t.autoCut,
+                 "A jump of the percentile by more than this (in 1/z, 1/scene units; pixels for "
+                 "disparity) is a cut: the smoothing restarts (default: never)")
+      ->check(CLI::PositiveNumber)
+      ->needs(ac);
+}
+
+// What a run writes: image files in a layout, or one video.
+struct OutputChoice {
+  bool video = false;  // -o names a video file
+  Layout layout = Layout::Separate;
+  std::vector<EyeView> eyes;
+};
+
+// Checks -o and the layout against the input and the eyes. Throws OptionError.
+OutputChoice checkOutputs(const ConvertOptions& o, const FramePlan& plan) {
+  OutputChoice out;
+  out.video = isVideoFile(o.output);
+  out.eyes = eyeViews(o.stereo.source, o.stereo.eyes, o.stereo.flat);
+  if (out.video && (hasFrameField(o.output) || hasViewField(o.output)))
+    throw OptionError("the output '" + o.output + "' is a video: it takes no frame or view field");
+  if (!out.video) checkOutputPattern(o.output, plan.sequence);
+  out.layout = resolveLayout(o.layout, o.output, out.eyes.size(), o.pixelType);
+  if (out.video) checkVideoLayout(out.layout, out.eyes.size(), o.output);
+  return out;
+}
+
+// The batch flags that cannot go with the outputs or the temporal options. Throws OptionError.
+void checkBatchOptions(const ConvertOptions& o, bool videoOut) {
+  if (videoOut && o.keepGoing)
+    throw OptionError("--keep-going cannot skip frames of a video output ('" + o.output + "')");
+  // Temporal state would need the frames already done re-read (see pipeline/temporal_stage.h).
+  if (o.resume && o.temporal.any())
+    throw OptionError("--resume cannot rebuild the state of --smooth-depth / --auto-convergence "
+                      "from the frames already done: run without --resume (or per --chunk)");
+}
+
+ReprojectSettings reprojectSettings(const ConvertOptions& o) {
+  ReprojectSettings settings = o.stereo.settings;
+  // Window violations need the parallax plane, so statistics imply the diagnostic planes.
+  settings.diagnostics = !o.diagnosticsDir.empty() || !o.statsPath.empty();
+  settings.stats = settings.diagnostics;
+  return settings;
+}
+
+// The frames this run converts, after --frames and --chunk. A video without --frames lists
+// the frames its container reports; toEnd stays set (read on past an estimate that was
+// short) unless a chunk needs the list to be final.
+std::vector<int> selectedFrames(const ConvertOptions& o, FramePlan& plan, const FrameInput& input) {
+  std::vector<int> frames = plan.frames;
+  if (plan.toEnd) {
+    frames.resize(static_cast<size_t>(std::max(input.videoFrameCount(), 0)));
+    std::iota(frames.begin(), frames.end(), 0);
+    if (o.chunk) plan.toEnd = false;
+  }
+  if (o.chunk) frames = chunkFrames(frames, *o.chunk);
+  return frames;
+}
+
+// The selected frames that still need converting: all of them, or with --resume those whose
+// outputs are not all there (a killed run's temporaries of those are removed). A video
+// output that exists is whole, so a resumed run has nothing to do, not even reading on.
+std::vector<int> framesToConvert(const ConvertOptions& o, const OutputSet& outputs, bool videoOut,
+                                 const std::vector<int>& selected, FramePlan& plan) {
+  std::vector<int> todo;
+  if (o.resume && videoOut && std::filesystem::exists(o.output)) {
+    plan.toEnd = false;
+    return todo;
+  }
+  for (int frame : selected) {
+    if (!o.resume || videoOut) {
+      todo.push_back(frame);
+    } else if (!frameComplete(outputs, frame)) {
+      removeStaleTemporaries(outputs, frame);
+      todo.push_back(frame);
+    }
+  }
+  return todo;
+}
+
+RunSummary startSummary(const ConvertOptions& o, size_t selected, size_t todo) {
+  RunSummary summary;
+  summary.threads = effectiveThreads();
+  summary.maxInFlight = o.maxInFlight.value_or(static_cast<size_t>(summary.threads) + 1);
+  summary.selected = selected;
+  summary.skipped = selected - todo;
+  summary.chunk = o.chunkText;
+  return summary;
+}
+
+// read (and the temporal step, serial in frame order) -> reproject and pack -> write the
+// layout or the video picture, and the diagnostics. The stages refer to everything passed.
+PipelineStages convertStages(const ConvertOptions& o, const ReprojectSettings& settings, Layout layout,
+                             FrameInput& input, TemporalState& temporal,
+                             std::optional<VideoOutput>& video) {
+  PipelineStages stages;
+  stages.read = [&o, &input, &temporal](int frame, ConvertedFrame& f) {
+    if (!input.read(frame, f)) return false;
+    applyTemporal(f, temporal, o.temporal, o.stereo);
+    return true;
+  };
+  stages.convert = [&o, &settings, layout, videoOut = video.has_value()](ConvertedFrame& f) {
+    reprojectFrame(f, o.stereo, settings);
+    packLayout(f, layout);
+    if (videoOut) prepareVideoPicture(f, layout);
+  };
+  stages.write = [&o, layout, &video](ConvertedFrame& f) {
+    if (video)
+      video->write(f);
+    else
+      writeLayout(f, layout, o.output, o.pixelType, o.compression);
+    if (!o.diagnosticsDir.empty()) writeDiagnostics(f, o.diagnosticsDir);
+  };
+  return stages;
+}
+
+// After each frame, in frame order: its --stats record and auto-convergence into the
+// summary, the progress line, and under --keep-going the failure (without it main reports
+// the error that stopped the run).
+FrameDone recordFrame(const ConvertOptions& o, RunSummary& summary, Progress& progress,
+                      nlohmann::json& frameStats) {
+  return [&o, &summary, &progress, &frameStats](const ConvertedFrame& f, const FrameFailure* failure) {
+    if (!failure && !o.statsPath.empty()) frameStats.push_back(frameStatsJson(f));
+    if (!failure && f.autoConvergence) summary.autoConvergence.emplace_back(f.frame, *f.autoConvergence);
+    progress.frameDone(f.frame, failure != nullptr, f.times.readMs, f.times.convertMs,
+                       f.times.writeMs);
+    if (failure && o.keepGoing)
+      progress.message(("s3d: frame " + std::to_string(failure->frame) + " failed (" +
+                        failure->file + "): " + failure->message).c_str());
+  };
+}
+
+PipelineOptions pipelineOptions(const ConvertOptions& o, const RunSummary& summary,
+                                const FramePlan& plan, const std::vector<int>& selected) {
+  PipelineOptions popts;
+  popts.maxInFlight = summary.maxInFlight;
+  popts.keepGoing = o.keepGoing;
+  popts.toEnd = plan.toEnd;
+  popts.firstUnlisted = selected.empty() ? 0 : selected.back() + 1;
+  return popts;
+}
+
+// Ends the run: closes the video (a stopped run leaves none), writes --stats and --summary,
+// prints the summary, and rethrows the error that stopped the run. Returns the exit code.
+int finishRun(const ConvertOptions& o, RunSummary& summary, std::optional<VideoOutput>& video,
+              const nlohmann::json& frameStats, const std::vector<int>& todo, bool chatty,
+              std::chrono::steady_clock::time_point started) {
+  const PipelineResult& result = summary.pipeline;
+  const bool stopped = !result.failures.empty() && !o.keepGoing;
+  if (video && !stopped) video->close();
+  if (!stopped && !o.statsPath.empty() && !frameStats.empty())
+    writeJsonFile(o.statsPath, {{"frames", frameStats}}, frameStats.back()["frame"].get<int>());
+  summary.exitCode = stopped ? 1 : result.failures.empty() ? 0 : 2;
+  summary.wallS = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  summary.peakRssBytes = peakRssBytes();
+  if (!o.summaryPath.empty())
+    writeJsonFile(o.summaryPath, runSummaryJson(summary), todo.empty() ? 0 : todo.back());
+  if (chatty) printRunSummary(summary, stderr);
+  if (stopped) std::rethrow_exception(result.failures.front().error);
+  return summary.exitCode;
+}
+
+int runConvert(ConvertOptions& o) {
+  const auto started = std::chrono::steady_clock::now();
+  const auto threadLimit = limitThreads(o.stereo);
+  validateStereoOptions(o.stereo);
+  FramePlan plan = planFrames(o.stereo);
+  const OutputChoice out = checkOutputs(o, plan);
+  checkBatchOptions(o, out.video);
+  const ReprojectSettings settings = reprojectSettings(o);
+
+  FrameInput input(o.stereo, plan);
+  const std::vector<int> selected = selectedFrames(o, plan, input);
+  const OutputSet outputs{out.layout, o.output, out.eyes, o.diagnosticsDir, plan.sequence};
+  const std::vector<int> todo = framesToConvert(o, outputs, out.video, selected, plan);
+  RunSummary summary = startSummary(o, selected.size(), todo.size());
+
+  const bool chatty = plan.sequence && !o.quiet;
+  Progress progress(progressModeFor(stderr, !chatty), todo.size(), o.progressEvery);
+  std::optional<VideoOutput> video;
+  if (out.video)
+    video.emplace(o.output, o.codec, o.fps.value_or(plan.video && input.videoFps() > 0 ? input.videoFps() : 24));
+  TemporalState temporal;  // fresh for this run (a chunk is a run)
+  nlohmann::json frameStats = nlohmann::json::array();
+  summary.pipeline = runPipeline(todo, convertStages(o, settings, out.layout, input, temporal, video),
+                                 pipelineOptions(o, summary, plan, selected),
+                                 recordFrame(o, summary, progress, frameStats));
+  progress.finish();
+  return finishRun(o, summary, video, frameStats, todo, chatty, started);
+}
+
+}  // namespace
+
+Command addConvertCommand(CLI::App& root) {
+  auto o = std::make_shared<ConvertOptions>();
+  CLI::App* app = root.add_subcommand(
+      "convert",
+      "Synthesize stereo eyes from color + depth frames (images, sequences or video).\n"
+      "Exit codes: 0 all frames done, 1 an error stopped the run, 2 some frames failed "
+      "(--keep-going)");
+  addStereoOptions(*app, o->stereo);
+  addTemporalOptions(*app, o->temporal);
+  app->add_option("-o,--output", o->output,
+                  "Output file or pattern (%V / %v view, # / %04d frame), or a video file "
+                  "(.mp4, .mkv, .avi, .mov, ...)")
+      ->required();
+  addEnumOption(*app, "--layout", o->layout,
+                {{"separate", Layout::Separate}, {"stereo-exr", Layout::StereoExr},
+                 {"sbs", Layout::Sbs}, {"sbs-half", Layout::SbsHalf}, {"tb", Layout::Tb},
+                 {"tb-half", Layout::TbHalf}, {"anaglyph", Layout::Anaglyph}},
+                "Output layout (default: separate with %V, stereo-exr for .exr, else sbs)");
+  addEnumOption(*app, "--pixel-type", o->pixelType,
+                {{"half", PixelType::Half}, {"float", PixelType::Float},
+                 {"uint8", PixelType::UInt8}, {"uint16", PixelType::UInt16}},
+                "Stored pixel type (default from the extension)");
+  addEnumOption(*app, "--exr-compression", o->compression,
+                {{"none", ExrCompression::None}, {"rle", ExrCompression::Rle}, {"zips", ExrCompression::Zips},
+                 {"zip", ExrCompression::Zip}, {"piz", ExrCompression::Piz}, {"pxr24", ExrCompression::Pxr24},
+                 {"b44", ExrCompression::B44}, {"dwaa", ExrCompression::Dwaa}, {"dwab", ExrCompression::Dwab}},
+                "EXR compression (default zip; piz writes faster on any content, files ~40% larger; "
+                "pxr24, b44, dwaa, dwab are lossy)");
+  app->add_option("--diagnostics", o->diagnosticsDir,
+                  "Folder for per-eye diagnostics images and stats JSON");
+  app->add_option("--stats", o->statsPath, "JSON file with per-frame statistics");
+  app->add_option("--max-in-flight", o->maxInFlight,
+                  "Frames in the pipeline at once (default threads + 1)")
+      ->check(CLI::Range(1, 256));
+  app->add_option_function<std::string>(
+         "--chunk",
+         [o](const std::string& t) {
+           o->chunk = parseChunk(t);
+           o->chunkText = t;
+         },
+         "Farm share I/N (1-based): the I-th of N contiguous parts of the selected frames")
+      ->check(parsedCheck(parseChunk, "I/N"));
+  app->add_flag("--resume", o->resume, "Skip frames whose output files all exist");
+  app->add_flag("--keep-going", o->keepGoing,
+                "Report a bad frame and go on with the others (exit code 2)");
+  app->add_option("--summary", o->summaryPath, "JSON file with the run's summary");
+  app->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
+  app->add_option("--progress-every", o->progressEvery,
+                  "Without a terminal: a progress line every N frames (default 1)")
+      ->check(CLI::Range(1, 1 << 30));
+  app->add_option("--codec", o->codec, "Video output codec FOURCC (default: by container)");
+  app->add_option("--fps", o->fps, "Video output frame rate (default: the input video's, or 24)")
+      ->check(CLI::PositiveNumber);
+  return {app, [o] { return runConvert(*o); }};
+}
+
+}  // namespace s3d::cli

@@ -1,0 +1,174 @@
+// s3d render: renders a clip (clips/*.json) frame by frame. Per frame it writes
+// DIR/center.####.exr (half RGBA + float Z + float object id, the rig in the header so that
+// `s3d convert` needs no rig flags) and DIR/display.####.png (tone-mapped sRGB); with
+// --truth the true eyes DIR/left.####.exr and DIR/right.####.exr (same channels); with
+// --stereo the eyes s3d synthesizes from the center view, DIR/synth/left.####.exr and
+// DIR/synth/right.####.exr. Frames are rendered in order: exposure adapts from frame to
+// frame, starting at the first frame rendered. Shadows (cascades, mask, proxies, lightmaps)
+// are on and run where the scene has what they need; post effects are opt-in; --explain
+// prints each frame's passes with why they ran or not and their times.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands/clip_frames.h"
+#include "cli/commands/commands.h"
+#include "cli/commands/stereo_flags.h"
+#include "cli/pipeline/render_output.h"
+#include "cli/pipeline/render_setup.h"
+#include "io/sequence.h"
+#include "render/frame/render_frame.h"
+#include "render/frame/split_screen.h"
+#include "render/probe/probe_cache.h"
+#include "render/scene/clip_parser.h"
+#include "stereo/reproject.h"
+
+namespace s3d::cli {
+namespace {
+
+struct RenderOptions {
+  std::string clip;
+  std::string outputDir;
+  std::string framesText;
+  FrameSettings frame;
+  bool stereo = false;
+  bool quiet = false;
+  bool explain = false;
+  std::string lightmapCache;  // empty = the user's cache folder; "none" = no cache
+  std::string grade;          // "", a look name or a .cube file
+  std::optional<double> shadowDistanceM;
+  bool noPost = false;        // ignore the clip's effects
+  int viewports = 0;          // split screen: the first N of the clip's viewports (0 = all)
+  std::optional<int> threads;
+  std::string probeCache = defaultProbeCacheDir().string();  // empty: no cache
+};
+
+void printExplain(int frame, const RenderedFrame& rf) {
+  std::printf("frame %d passes:\n%s", frame, explainPasses(rf.passes).c_str());
+  if (rf.passes.runs(Pass::ShadowMask)) {
+    const ShadowMaskStats& st = rf.center.shadowing.stats;
+    std::printf("  shadow mask: %lld of %lld blocks on edges, %.1f%% of pixels re-evaluated at full resolution\n",
+                st.edgeBlocks, st.blocks, 100.0 * st.reevaluatedShare());
+  }
+}
+
+// A clip with viewports: the split-screen composite per frame (display only; the stereo
+// outputs are for single-camera clips).
+int runSplitScreen(const RenderOptions& o, const Scene& scene, const SceneMeshes& meshes, const FrameSettings& settings,
+                   const SceneLighting& lighting, const std::vector<int>& frames) {
+  AdaptationState adaptation;
+  SplitFrame sf;
+  for (int frame : frames) {
+    renderSplitFrame(sf, scene, meshes, frame, settings, adaptation, &lighting, o.viewports);
+    writeSplitDisplay(o.outputDir, sf.buffer, sf.exposure.bufferExposure, frame);
+    if (!o.quiet)
+      std::printf("frame %d: %zu viewports %.1f ms (shared work %.1f ms, done once)\n", frame, sf.views.size(),
+                  sf.sharedMs + sf.viewportsMs, sf.sharedMs);
+    if (o.explain)
+      for (std::size_t v = 0; v < sf.views.size(); ++v) {
+        const ViewTimes& t = sf.views[v].times;
+        std::printf("  viewport %zu: raster %.2f ms, shadows %.2f ms (%.1f%% of pixels re-evaluated), shade %.2f ms\n", v,
+                    t.rasterMs, t.shadowMs, 100.0 * sf.views[v].shadowing.stats.reevaluatedShare(), t.shadeMs);
+      }
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+int runRender(const RenderOptions& o) {
+  const auto threadLimit = limitThreads(o.threads);
+  const Scene scene = loadClip(o.clip);
+  const std::vector<int> frames = clipFrames(o.framesText, scene, o.clip);
+  const SceneMeshes meshes = buildMeshes(scene);
+  const std::filesystem::path dir(o.outputDir);
+  RenderSetupOptions setupOptions;
+  setupOptions.probeCache = o.probeCache;
+  setupOptions.lightmapCache = o.lightmapCache;
+  setupOptions.grade = o.grade;
+  setupOptions.shadowDistanceM = o.shadowDistanceM;
+  setupOptions.noPost = o.noPost;
+  setupOptions.quiet = o.quiet;
+  const std::unique_ptr<RenderSetup> setup = prepareRender(scene, meshes, o.frame, setupOptions);
+  const FrameSettings& settings = setup->settings;
+  const SceneLighting& lighting = setup->lighting;
+  if (!scene.viewports.empty() || o.viewports > 1) {
+    if (o.stereo || o.frame.truth) throw OptionError("--stereo and --truth need a single-camera clip; " + o.clip + " is split screen");
+    return runSplitScreen(o, scene, meshes, settings, lighting, frames);
+  }
+
+  AdaptationState adaptation;
+  RenderedFrame rf;
+  std::vector<EyeResult> synth;
+  for (int frame : frames) {
+    const auto start = std::chrono::steady_clock::now();
+    renderFrame(rf, scene, meshes, frame, settings, adaptation, &lighting);
+    const cv::Mat centerRadiance = writeRenderedFrame(dir, rf, scene, settings);
+    double stereoMs = 0;
+    if (o.stereo) stereoMs = writeSynthesizedEyes(dir / "synth", rf, centerRadiance, scene, synth);
+    if (!o.quiet) {
+      const double totalMs =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      const ViewTimes& t = rf.center.times;
+      std::printf("frame %d: center %.1f ms (raster %.1f, shade %.1f, store %.1f)%s, %.0f ms with writing\n",
+                  frame, t.rasterMs + t.shadeMs + t.storeMs, t.rasterMs, t.shadeMs, t.storeMs,
+                  o.stereo ? (", stereo " + std::to_string(int(stereoMs + 0.5)) + " ms").c_str() : "",
+                  totalMs);
+    }
+    if (o.explain) printExplain(frame, rf);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command addRenderCommand(CLI::App& root) {
+  auto o = std::make_shared<RenderOptions>();
+  FrameSettings& f = o->frame;
+  CLI::App* app = root.add_subcommand("render", "Render a clip: center view, optionally the true eyes and the synthesized eyes");
+  app->add_option("clip", o->clip, "Clip file (JSON), e.g. clips/track.json")->required()->check(CLI::ExistingFile);
+  app->add_option("-o,--output", o->outputDir, "Output folder")->required();
+  addClipFrameOptions(*app, o->framesText, f);
+  app->add_flag("--truth", f.truth, "Also render the true left and right eyes");
+  app->add_flag("--stereo", o->stereo, "Also synthesize both eyes from the center view (DIR/synth/)");
+  std::vector<std::pair<std::string, HdrFormat>> formats;
+  for (HdrFormat h : allHdrFormats()) formats.emplace_back(std::string(hdrFormatName(h)), h);
+  addEnumOption(*app, "--hdr-format", f.format, formats, "Render target format (default 16f)");
+  app->add_flag("--no-preexpose", [&f](std::int64_t) { f.preExpose = false; },
+                "Store radiance unscaled (no pre-exposure by the previous frame's luminance)");
+  addEnumOption(*app, "--probe-lookup", f.probeLookup,
+                {{"object", ProbeLookup::Object}, {"vertex", ProbeLookup::Vertex}, {"pixel", ProbeLookup::Pixel}},
+                "Light-probe lookup per object at the mesh center (default, as shipped), per vertex or per pixel");
+  app->add_option("--probe-cache", o->probeCache, "Folder of the probe capture cache (default " + o->probeCache + ")");
+  app->add_flag("--no-probe-cache", [o](std::int64_t) { o->probeCache.clear(); }, "Capture the probes, neither reading nor writing the cache");
+  app->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  app->add_flag("-q,--quiet", o->quiet, "No line per frame");
+  f.shadows = f.staticShadows = f.lightmaps = true;
+  app->add_flag("--explain", o->explain, "Print each frame's passes: why each runs or not, and its time");
+  app->add_flag("--no-shadows", [&f](std::int64_t) { f.shadows = f.staticShadows = f.lightmaps = false; },
+                "No shadows at all (no cascades, mask, proxy map or lightmap)");
+  app->add_flag("--no-dynamic-shadows", [&f](std::int64_t) { f.shadows = false; }, "No cascades and no shadow mask");
+  app->add_flag("--no-lightmap", [&f](std::int64_t) { f.lightmaps = false; }, "No baked lighting on static geometry");
+  app->add_option("--lightmap-cache", o->lightmapCache,
+                  "Lightmap cache folder, or 'none' (default $XDG_CACHE_HOME/s3d/lightmaps or ~/.cache/s3d/lightmaps)");
+  app->add_flag("--full-res-mask", f.fullResolutionMask, "Evaluate the shadow mask at every pixel (the reference)");
+  app->add_option("--shadow-distance", o->shadowDistanceM, "Far end of the shadow cascades, metres (default: the clip's, 60)")
+      ->check(CLI::Range(0.5, 1e5));
+  app->add_flag("--bloom", f.post.bloom, "Bloom in the display image");
+  app->add_flag("--mlaa", f.post.mlaa, "Morphological anti-aliasing of the display image");
+  app->add_flag("--motion-blur", f.post.motionBlur, "Per-object motion blur in the display image");
+  app->add_option("--viewports", o->viewports, "Split screen: render the first N of the clip's viewports (default all)")
+      ->check(CLI::Range(1, 4));
+  app->add_flag("--no-post", o->noPost, "Ignore the post effects the clip's `effects` key asks for");
+  app->add_option("--grade", o->grade, "Colour grading: 'warm', 'cool' or a .cube 3D LUT file");
+  app->add_flag("--post", [&f, o](std::int64_t) {
+    f.post.bloom = f.post.mlaa = f.post.motionBlur = true;
+    if (o->grade.empty()) o->grade = "warm";
+  }, "Every post effect (bloom, grade 'warm' unless --grade, MLAA, motion blur)");
+  return {app, [o] { return runRender(*o); }};
+}
+
+}  // namespace s3d::cli

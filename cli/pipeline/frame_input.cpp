@@ -1,0 +1,57 @@
+#include "cli/pipeline/frame_input.h"
+
+#include <chrono>
+
+namespace s3d::cli {
+namespace {
+
+// Decoding and dropping this many frames costs about as much as one seek (which decodes
+// from the previous key frame anyway).
+constexpr int kSeekAhead = 48;
+
+}  // namespace
+
+FrameInput::FrameInput(const StereoOptions& opts, const FramePlan& plan) : opts_(opts), plan_(plan) {
+  if (!plan.video) return;
+  VideoSource src;
+  src.colorPath = opts.colorPath;
+  src.depthPath = opts.depthPath;
+  src.packed = opts.packed;
+  video_ = std::make_unique<VideoReader>(src);
+}
+
+int FrameInput::videoFrameCount() const { return video_ ? video_->frameCount() : 0; }
+double FrameInput::videoFps() const { return video_ ? video_->fps() : 0; }
+
+bool FrameInput::read(int frame, ConvertedFrame& f) {
+  const auto start = std::chrono::steady_clock::now();
+  f.frame = frame;
+  f.sequence = plan_.sequence;
+  if (!video_) {
+    const FrameSource src = frameSource(opts_, plan_, frame);
+    f.colorFile = src.colorPath;
+    f.input = readFrame(src);
+  } else {
+    f.colorFile = opts_.colorPath;
+    if (frame < next_ || frame > next_ + kSeekAhead) {
+      video_->seek(frame);
+      next_ = frame;
+    }
+    for (;;) {
+      int index = next_;
+      if (!video_->read(f.input, index)) {
+        if (plan_.toEnd) return false;
+        throw IoError("frame " + std::to_string(frame) + ": " + opts_.colorPath +
+                      ": the video ends after " + std::to_string(next_) + " frames");
+      }
+      next_ = index + 1;
+      if (index >= frame) break;  // frames before `frame` are decoded and dropped
+    }
+    if (f.input.colorChannels.empty()) f.input.colorChannels = {"R", "G", "B"};
+  }
+  f.times.readMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return true;
+}
+
+}  // namespace s3d::cli

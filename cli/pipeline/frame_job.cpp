@@ -1,0 +1,169 @@
+#include "cli/pipeline/frame_job.h"
+
+#include <cctype>
+#include <chrono>
+#include <filesystem>
+
+#include "cli/pipeline/header_attributes.h"
+#include "cli/pipeline/preview.h"
+#include "io/sequence.h"
+#include "io/stereo_exr.h"
+#include "stereo/diagnostics.h"
+#include "stereo/layout.h"
+
+namespace s3d::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+bool isExr(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".exr";
+}
+
+const char* layoutName(Layout l) {
+  switch (l) {
+    case Layout::Separate: return "separate";
+    case Layout::StereoExr: return "stereo-exr";
+    case Layout::Sbs: return "sbs";
+    case Layout::SbsHalf: return "sbs-half";
+    case Layout::Tb: return "tb";
+    case Layout::TbHalf: return "tb-half";
+    case Layout::Anaglyph: return "anaglyph";
+  }
+  return "?";
+}
+
+ImageToWrite eyeImage(const ConvertedFrame& f, size_t eye, bool withDepth) {
+  ImageToWrite img;
+  img.pixels = f.eyes[eye].color;
+  img.channels = f.input.colorChannels;
+  img.transfer = f.input.transfer;
+  if (withDepth) img.depth = f.eyes[eye].depth;
+  img.attributes = {{"view", f.rig.eyes[eye].name}, kNoTimestamp};  // OpenEXR's view attribute
+  return img;
+}
+
+}  // namespace
+
+Layout resolveLayout(std::optional<Layout> requested, const std::string& pattern,
+                     size_t eyeCount, std::optional<PixelType> type) {
+  const bool views = hasViewField(pattern);
+  if (eyeCount == 1) {
+    if (requested && *requested != Layout::Separate)
+      throw OptionError(std::string("--layout ") + layoutName(*requested) +
+                        " needs both eyes; with --eyes left or right use --layout separate");
+    return Layout::Separate;
+  }
+  const Layout layout = requested ? *requested
+                        : views   ? Layout::Separate
+                        : isExr(pattern) ? Layout::StereoExr
+                                         : Layout::Sbs;
+  if (layout == Layout::Separate && !views)
+    throw OptionError("--layout separate writes one file per eye: the output '" + pattern +
+                      "' needs a view field (%V or %v)");
+  if (layout != Layout::Separate && views)
+    throw OptionError(std::string("--layout ") + layoutName(layout) +
+                      " writes one file for both eyes: the output '" + pattern +
+                      "' must not hold %V / %v");
+  if (layout == Layout::StereoExr && !isExr(pattern))
+    throw OptionError("--layout stereo-exr needs an .exr output, not '" + pattern + "'");
+  if (layout == Layout::StereoExr && type && *type != PixelType::Half && *type != PixelType::Float)
+    throw OptionError("--layout stereo-exr stores half or float, not 8/16-bit integers");
+  return layout;
+}
+
+void checkOutputPattern(const std::string& pattern, bool sequence) {
+  if (sequence && !hasFrameField(pattern))
+    throw OptionError("the input is a sequence: the output '" + pattern +
+                      "' needs a frame field (# or %04d)");
+  if (!sequence && hasFrameField(pattern))
+    throw OptionError("the input is a single frame: the output '" + pattern +
+                      "' must not hold a frame field (# or %04d)");
+}
+
+void reprojectFrame(ConvertedFrame& f, const StereoOptions& opts, const ReprojectSettings& settings) {
+  f.rig = resolveFrameRig(opts, f.input.color.cols, f.input.depthCodeMax, f.input.attributes,
+                          f.colorFile, f.frame);
+  if (f.autoConvergence && !f.autoConvergence->disparity)
+    f.rig.rig.convergence = f.autoConvergence->value;
+  const auto start = Clock::now();
+  f.stats = {};
+  reproject(f.eyes, f.input.color, f.input.depth, f.rig.encoding, f.rig.rig, f.rig.eyes,
+            f.rig.outWidth, settings, settings.stats ? &f.stats : nullptr);
+  f.windowMasks.clear();
+  if (settings.diagnostics)
+    for (const EyeResult& eye : f.eyes) f.windowMasks.push_back(windowViolationMask(eye.parallaxPx));
+  f.times.convertMs = msSince(start);
+}
+
+void packLayout(ConvertedFrame& f, Layout layout) {
+  if (layout == Layout::Separate || layout == Layout::StereoExr) return;
+  const auto start = Clock::now();
+  const cv::Mat& left = f.eyes.at(0).color;
+  const cv::Mat& right = f.eyes.at(1).color;
+  const cv::Mat pair[] = {left, right};
+  switch (layout) {
+    // Full-size packing is a concatenation: into the reused buffer, same values as stereo's.
+    case Layout::Sbs: cv::hconcat(pair, 2, f.packed); break;
+    case Layout::Tb: cv::vconcat(pair, 2, f.packed); break;
+    case Layout::SbsHalf: f.packed = sideBySide(left, right, true); break;
+    case Layout::TbHalf: f.packed = topBottom(left, right, true); break;
+    case Layout::Anaglyph:
+      f.packed = anaglyphDubois(linearRgb(left, f.input.transfer), linearRgb(right, f.input.transfer));
+      break;
+    default: break;
+  }
+  f.times.convertMs += msSince(start);
+}
+
+std::vector<std::string> layoutFiles(Layout layout, const std::string& pattern, int frame,
+                                     const std::vector<EyeView>& eyes) {
+  if (layout != Layout::Separate) return {expandPattern(pattern, frame)};
+  std::vector<std::string> files;
+  for (const EyeView& eye : eyes) files.push_back(expandPattern(pattern, frame, eye.name));
+  return files;
+}
+
+void writeLayout(ConvertedFrame& f, Layout layout, const std::string& pattern,
+                 std::optional<PixelType> type, ExrCompression compression) {
+  if (f.packed.empty()) packLayout(f, layout);
+  const auto start = Clock::now();
+  const int frame = f.frame;
+  // One file for both eyes (every layout but separate): the pattern has no view field.
+  const std::string path = layout == Layout::Separate ? "" : expandPattern(pattern, frame);
+  ImageToWrite packed;
+  packed.pixels = f.packed;
+  packed.channels = f.input.colorChannels;
+  packed.transfer = f.input.transfer;
+  packed.attributes = {kNoTimestamp};
+  packed.compression = compression;
+  auto eye = [&](size_t i) {
+    ImageToWrite img = eyeImage(f, i, true);
+    img.compression = compression;
+    return img;
+  };
+  switch (layout) {
+    case Layout::Separate:
+      for (size_t i = 0; i < f.eyes.size(); ++i)
+        writeImage(expandPattern(pattern, frame, f.rig.eyes[i].name), eye(i), frame, type);
+      break;
+    case Layout::StereoExr:
+      writeStereoExr(path, eye(0), eye(1), frame, type.value_or(PixelType::Half));
+      break;
+    case Layout::Anaglyph:
+      packed.channels = {"R", "G", "B"};
+      packed.transfer = Transfer::Linear;
+      writeImage(path, packed, frame, type);
+      break;
+    default: writeImage(path, packed, frame, type); break;
+  }
+  f.times.writeMs = msSince(start);
+}
+
+}  // namespace s3d::cli

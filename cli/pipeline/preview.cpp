@@ -1,0 +1,75 @@
+#include "cli/pipeline/preview.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "stereo/diagnostics.h"
+
+namespace s3d::cli {
+
+cv::Mat rgbChannels(const cv::Mat& color) {
+  CV_Assert(color.depth() == CV_32F && color.channels() >= 1);
+  std::vector<cv::Mat> planes;
+  cv::split(color, planes);
+  if (planes.size() < 3) planes = {planes[0], planes[0], planes[0]};
+  planes.resize(3);
+  cv::Mat rgb;
+  cv::merge(planes, rgb);
+  return rgb;
+}
+
+cv::Mat linearRgb(const cv::Mat& color, Transfer transfer) {
+  cv::Mat rgb = rgbChannels(color);
+  if (transfer == Transfer::SRGB)
+    rgb.forEach<cv::Vec3f>([](cv::Vec3f& p, const int*) {
+      for (int c = 0; c < 3; ++c) p[c] = srgbToLinear(p[c]);
+    });
+  return rgb;
+}
+
+cv::Mat displayPreview(const cv::Mat& color, Transfer transfer) {
+  const cv::Mat rgb = rgbChannels(color);
+  cv::Mat out(rgb.size(), CV_8UC3);
+  const bool encode = transfer == Transfer::Linear;
+  for (int y = 0; y < rgb.rows; ++y) {
+    const auto* src = rgb.ptr<cv::Vec3f>(y);
+    auto* dst = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < rgb.cols; ++x)
+      for (int c = 0; c < 3; ++c) {
+        float v = src[x][c];
+        v = v > 0 ? std::min(v, 1.0f) : 0.0f;  // also maps NaN to 0
+        if (encode) v = linearToSrgb(v);
+        dst[x][c] = static_cast<uint8_t>(v * 255.0f + 0.5f);
+      }
+  }
+  return out;
+}
+
+cv::Mat sourceDepthPreview(const cv::Mat& depth, const DepthEncoding& enc, const StereoRig& rig) {
+  CV_Assert(depth.type() == CV_32FC1);
+  const int w = depth.cols;
+  cv::Mat z(depth.size(), CV_32F), key(depth.size(), CV_32F);
+  std::vector<float> dPx(w);
+  for (int y = 0; y < depth.rows; ++y)
+    decodeDepthRow({dPx.data(), key.ptr<float>(y), z.ptr<float>(y), nullptr},
+                   depth.ptr<float>(y), w, y, w, depth.rows, enc, rig);
+  if (enc.kind != DepthKind::Disparity) return depthPreview(z);
+
+  // key is the unclamped parallax, smaller nearer; 1 / (top - key) is a positive stand-in
+  // depth whose inverse grows with nearness. Unscattered pixels (key = +inf) give -0: invalid.
+  float top = -std::numeric_limits<float>::infinity();
+  for (int y = 0; y < key.rows; ++y)
+    for (float k : std::span(key.ptr<float>(y), w))
+      if (std::isfinite(k)) top = std::max(top, k);
+  for (int y = 0; y < key.rows; ++y) {
+    float* k = key.ptr<float>(y);
+    float* out = z.ptr<float>(y);
+    for (int x = 0; x < w; ++x) out[x] = std::isfinite(k[x]) ? 1.0f / (top + 1.0f - k[x]) : -1.0f;
+  }
+  return depthPreview(z);
+}
+
+}  // namespace s3d::cli

@@ -1,0 +1,139 @@
+#include "cli/pipeline/render_output.h"
+
+#include "cli/pipeline/header_attributes.h"
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "io/image_io.h"
+#include "io/sequence.h"
+#include "render/hdr/tonemap.h"
+
+namespace s3d::cli {
+namespace {
+
+using Attributes = std::vector<std::pair<std::string, std::string>>;
+
+Attributes rigAttributes(const Camera& cam, const Scene& scene, const RenderedFrame& f, HdrFormat format) {
+  Attributes a = {
+      {"s3d:fovDeg", headerNumber(cam.fovDeg)},
+      {"s3d:interaxial", headerNumber(cam.interaxial)},
+      {"s3d:convergence", headerNumber(cam.convergence)},
+      {"s3d:near", headerNumber(cam.nearZ)},
+      {"s3d:far", headerNumber(cam.farZ)},
+      {"s3d:overscanPx", std::to_string(cam.overscanPx)},
+      {"s3d:eyeK", headerNumber(cam.eyeK)},
+      {"s3d:exposure", headerNumber(f.exposure.exposure)},
+      {"s3d:preExposure", headerNumber(f.exposure.preExposure)},
+      {"s3d:hdrFormat", std::string(hdrFormatName(format))},
+      kNoTimestamp,
+  };
+  if (scene.stereo.zMin > 0) a.emplace_back("s3d:zMin", headerNumber(scene.stereo.zMin));
+  if (scene.stereo.dBackPx > 0) a.emplace_back("s3d:dBackPx", headerNumber(scene.stereo.dBackPx));
+  if (scene.stereo.dFrontPx > 0) a.emplace_back("s3d:dFrontPx", headerNumber(scene.stereo.dFrontPx));
+  return a;
+}
+
+// radiance: sceneRadianceRgba of the view.
+void writeView(const std::filesystem::path& path, const cv::Mat& radiance, const RenderedView& view,
+               const Camera& cam, const Scene& scene, const RenderedFrame& f, HdrFormat format) {
+  ImageToWrite img;
+  img.pixels = radiance;
+  img.channels = {"R", "G", "B", "A"};
+  img.transfer = Transfer::Linear;
+  img.depth = view.gbuffer.depth;
+  cv::Mat id;
+  view.gbuffer.objectId.convertTo(id, CV_32F);  // exact below 2^24 objects
+  img.floatPlanes = {{"id", id}};
+  img.attributes = rigAttributes(cam, scene, f, format);
+  writeImage(path.string(), img, f.pose.frame, PixelType::Half);
+}
+
+std::filesystem::path framePath(const std::filesystem::path& dir, const char* name, int frame, const char* ext) {
+  return dir / expandPattern(std::string(name) + ".####." + ext, frame);
+}
+
+}  // namespace
+
+StereoRig stereoRigOf(const Camera& cam, const ClipStereo& stereo) {
+  StereoRig rig;
+  rig.focalPx = focalPx(cam);
+  rig.interaxial = cam.interaxial;
+  rig.convergence = cam.convergence;
+  rig.zMin = stereo.zMin;
+  rig.dBackPx = stereo.dBackPx > 0 ? stereo.dBackPx : kUnlimited;
+  rig.dFrontPx = stereo.dFrontPx > 0 ? stereo.dFrontPx : kUnlimited;
+  return rig;
+}
+
+cv::Mat sceneRadianceRgba(const RenderedView& view, double preExposure) {
+  cv::Mat rgba;
+  cv::cvtColor(view.buffer, rgba, cv::COLOR_RGB2RGBA);  // alpha 1
+  if (preExposure != 1) {
+    const float inv = float(1.0 / preExposure);
+    rgba.forEach<cv::Vec4f>([inv](cv::Vec4f& p, const int*) {
+      p[0] *= inv;
+      p[1] *= inv;
+      p[2] *= inv;
+    });
+  }
+  return rgba;
+}
+
+cv::Mat writeRenderedFrame(const std::filesystem::path& dir, const RenderedFrame& f, const Scene& scene,
+                           const FrameSettings& settings) {
+  const int frame = f.pose.frame;
+  const Camera& cam = f.pose.camera;
+  cv::Mat centerRadiance = sceneRadianceRgba(f.center, f.exposure.preExposure);
+  writeView(framePath(dir, "center", frame, "exr"), centerRadiance, f.center, cam, scene, f, settings.format);
+
+  ImageToWrite display;
+  const cv::Mat shown = f.center.buffer.colRange(cam.overscanPx, cam.overscanPx + cam.width);
+  display.pixels = f.post.display.empty() ? toDisplaySrgb8(shown, f.exposure.bufferExposure) : f.post.display;
+  display.attributes = {kNoTimestamp};
+  writeImage(framePath(dir, "display", frame, "png").string(), display, frame, PixelType::UInt8);
+
+  if (f.left)
+    writeView(framePath(dir, "left", frame, "exr"), sceneRadianceRgba(*f.left, f.exposure.preExposure), *f.left,
+              f.leftCamera, scene, f, settings.format);
+  if (f.right)
+    writeView(framePath(dir, "right", frame, "exr"), sceneRadianceRgba(*f.right, f.exposure.preExposure), *f.right,
+              f.rightCamera, scene, f, settings.format);
+  return centerRadiance;
+}
+
+void writeSplitDisplay(const std::filesystem::path& dir, const cv::Mat& buffer, double bufferExposure, int frame) {
+  ImageToWrite display;
+  display.pixels = toDisplaySrgb8(buffer, bufferExposure);
+  display.attributes = {kNoTimestamp};
+  writeImage(framePath(dir, "display", frame, "png").string(), display, frame, PixelType::UInt8);
+}
+
+double writeSynthesizedEyes(const std::filesystem::path& dir, const RenderedFrame& f, const cv::Mat& centerRadiance,
+                            const Scene& scene, std::vector<EyeResult>& eyes) {
+  const Camera& cam = f.pose.camera;
+  const auto start = std::chrono::steady_clock::now();
+  // The color as center.####.exr holds it (half), so that `render --stereo` gives what
+  // `s3d convert` of the written center view gives.
+  cv::Mat color, half;
+  centerRadiance.convertTo(half, CV_16F);
+  half.convertTo(color, CV_32F);
+  const EyeView views[2] = {{"left", -0.5}, {"right", 0.5}};
+  reproject(eyes, color, f.center.gbuffer.depth, DepthEncoding{}, stereoRigOf(cam, scene.stereo), views,
+            cam.width, ReprojectSettings{});
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  for (int e = 0; e < 2; ++e) {
+    ImageToWrite img;
+    img.pixels = eyes[e].color;
+    img.channels = {"R", "G", "B", "A"};
+    img.depth = eyes[e].depth;
+    img.attributes = {{"view", views[e].name}, kNoTimestamp};
+    writeImage(framePath(dir, views[e].name, f.pose.frame, "exr").string(), img, f.pose.frame, PixelType::Half);
+  }
+  return ms;
+}
+
+}  // namespace s3d::cli
