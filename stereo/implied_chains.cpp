@@ -73,13 +73,16 @@ std::string chainError(const ItemBuffer& it, size_t r, std::span<const float> ke
     if (!(key[size_t(p)] < kEmptyKey)) return format("chain %zu: pixel %d is never scattered", r, p);
     if (q >= c.first && q <= c.last) continue;  // implied
     const size_t b = size_t(q);
-    const char* wrong = !sameBits(it.key[b], key[size_t(p)]) ? "key"
-                        : !sameBits(it.newX[b], x)            ? "newX"
-                        : !sameBits(it.oldX[b], float(p) + 0.5f) ? "oldX"
-                        : !sameBits(it.shift[b], c.shift)      ? "shift"
+    // The shift as a value (implied_chains.h: a zero of either sign).
+    const char* wrong = !sameBits(it.key[b], key[size_t(p)])       ? "key"
+                        : !sameBits(it.newX[b], x)                  ? "newX"
+                        : !sameBits(it.oldX[b], float(p) + 0.5f)    ? "oldX"
+                        : !(it.shift[b] == c.shift)                 ? "shift"
                         : it.cls[b] != uint8_t(PixelClass::Source) ? "class"
-                                                                   : nullptr;
-    if (wrong) return format("chain %zu: margin bin %d: %s is not that of pixel %d", r, q, wrong, p);
+                                                                    : nullptr;
+    if (wrong)
+      return format("chain %zu: margin bin %d: %s is not that of pixel %d (shift %a, the chain's %a)", r, q,
+                    wrong, p, double(it.shift[b]), double(c.shift));
   }
   // The margins' pairs: the left one's among its bins, the right one's from the chain's last bin.
   for (const int j0 : {c.first - kChainMargin, c.last}) {

@@ -10,7 +10,8 @@
 // - bins [c.first, c.last] hold source pixels c.src .. c.src + c.last - c.first, pixel p
 //   landing at float(p) + (0.5 - marginPx) + c.shift in its own bin, its key from the source
 //   row (finite), class Source; the pairs c.first - 1 .. c.last - 1 are linked and `same`
-//   (none of this is written);
+//   (none of this is written). Shifts are equal as values: a zero may carry either sign (the
+//   parallax +0 and -0 are one to the scatter, and readers only add or subtract shifts);
 // - the kChainMargin bins on each side are written, and hold exactly those items of the chain
 //   continued, their pairs (and the pair c.last) linked and `same`. The hole pass and the
 //   raster read at most 5 bins into a margin from outside, so they never reach an implied bin.
@@ -26,7 +27,8 @@ namespace s3d {
 void writeChainBins(ItemBuffer& items, const ImpliedChain& c, int from, int to, const float* key,
                     int marginPx);
 
-// Writes the bins of every implied chain and empties the list: a full scatter's buffer.
+// Writes the bins of every implied chain and empties the list: a full scatter's buffer (zero
+// shifts of the chain's sign).
 void writeImpliedChains(ItemBuffer& items, const float* key, int marginPx);
 
 // Calls f(j0, j1) for the runs of pairs [j0, j1) of [0, pairs) whose flags are written (outside

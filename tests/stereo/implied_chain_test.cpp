@@ -1,7 +1,7 @@
 // The long chains of one shift that the scatter leaves implied (ItemBuffer::implied) change
 // nothing: written out they are the bins a full scatter writes, and the hole pass and raster,
 // which skip them, give every output bit of the row (diagnostics included) that they give
-// after a full scatter.
+// after a full scatter. validateItems holds after every scatter and finds a broken chain.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -120,6 +120,37 @@ TEST(ImpliedChains, EndWhereRoundingSkipsABin) {
       ASSERT_EQ(lazy.link[size_t(j)], full.link[size_t(j)]) << "pair " << j;
       if (full.key[size_t(j)] < kInf) {
         ASSERT_EQ(lazy.newX[size_t(j)], full.newX[size_t(j)]) << "bin " << j;
+      }
+    }
+  });
+}
+
+// A run whose parallax is +0 and -0 (one value to the scatter, two shifts' signs) is one
+// chain: the buffer is valid, and written out it holds the full scatter's values.
+TEST(ImpliedChains, SpanParallaxZerosOfBothSigns) {
+  test::atEveryVectorWidth([] {
+    Row r;
+    r.srcW = r.outW = 300;
+    for (int x = 0; x < r.srcW; ++x) {
+      r.d.push_back(x % 3 == 0 ? -0.f : 0.f);
+      r.key.push_back(1.f);
+    }
+    for (const float k : {0.5f, -0.5f}) {
+      ItemBuffer full, lazy;
+      sizeItems(full, r.outW);
+      sizeItems(lazy, r.outW);
+      scatterItems(full, r.d.data(), r.key.data(), r.srcW, 0, k, true, false);
+      scatterItems(lazy, r.d.data(), r.key.data(), r.srcW, 0, k, true, true);
+      ASSERT_FALSE(lazy.implied.empty());
+      EXPECT_EQ(validateItems(lazy, r.key, 0), "");
+      writeImpliedChains(lazy, r.key.data(), 0);
+      for (int j = 0; j < r.outW + 2; ++j) {
+        ASSERT_EQ(lazy.key[size_t(j)], full.key[size_t(j)]) << "bin " << j;
+        ASSERT_EQ(lazy.same[size_t(j)], full.same[size_t(j)]) << "pair " << j;
+        if (full.key[size_t(j)] < kEmptyKey) {
+          ASSERT_EQ(lazy.shift[size_t(j)], full.shift[size_t(j)]) << "bin " << j;
+          ASSERT_EQ(lazy.newX[size_t(j)], full.newX[size_t(j)]) << "bin " << j;
+        }
       }
     }
   });
