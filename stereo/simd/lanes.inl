@@ -23,17 +23,10 @@ S3D_TARGET inline I load(const int32_t* p) {
 S3D_TARGET inline void store(float* p, F v) { std::memcpy(p, &v, sizeof v); }
 S3D_TARGET inline void store(int32_t* p, I v) { std::memcpy(p, &v, sizeof v); }
 
-// Every lane v (a broadcast: no arithmetic, so -0.f and NaNs stay as they are).
-S3D_TARGET inline F splat(float v) {
-  F r{};
-  for (int q = 0; q < kLanes; ++q) r[q] = v;
-  return r;
-}
-S3D_TARGET inline I splat(int32_t v) {
-  I r{};
-  for (int q = 0; q < kLanes; ++q) r[q] = v;
-  return r;
-}
+// Every lane v: one broadcast (v - (+0) is v, -0.f included; compilers drop the subtraction).
+// Not a lane loop: GCC 12 builds that lane by lane, a dozen instructions for four lanes.
+S3D_TARGET inline F splat(float v) { return v - F{}; }
+S3D_TARGET inline I splat(int32_t v) { return I{} + v; }
 // 0, 1, 2, ... (exact as floats).
 S3D_TARGET inline I iotaI() {
   I v{};
