@@ -1,7 +1,7 @@
 #pragma once
 // Depth decoding: every supported depth kind becomes, per source pixel, the rig's parallax
 // (clamped), an order key for the depth test, flags, and the planar depth that each eye
-// outputs. See ../shared/DESIGN.md for the meaning of invalid values.
+// outputs. Invalid values and what each kind stores: docs/parallax.md, "Depth kinds".
 
 #include <cstdint>
 #include <optional>

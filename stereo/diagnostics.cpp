@@ -1,4 +1,4 @@
-// Diagnostics images of one synthesized eye (../shared/DESIGN.md, "Diagnostics"): pixel
+// Diagnostics images of one synthesized eye (docs/item_buffer.md, "Diagnostics"): pixel
 // classes, parallax heat map, clamp masks, window violations, depth preview.
 #include "stereo/diagnostics.h"
 

@@ -259,7 +259,7 @@ TEST(CompareMiddlebury, SynthesizedRightViewMatchesTheRealOneOnVisiblePixels) {
                " --view right --mask " + q(o + "/occl_right.png") + " --json " + q(o + "/m.json") +
                " --heatmap " + q(o + "/err.png"));
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    // The brief's literal form too: occl.png as it is (left-view coordinates) as the mask.
+    // occl.png as Middlebury ships it (left-view coordinates) as the mask works too.
     const RunResult raw = runS3d("compare " + q(o + "/right.png") + " " + q(d / "im6.png") + " --mask " +
                                  q(d / "occl.png") + " --json " + q(o + "/raw.json"));
     ASSERT_EQ(raw.exitCode, 0) << raw.err;

@@ -1,4 +1,4 @@
-// What the reprojector must prove (issue 2): exact parallax on planes, rounding vs
+// What the reprojector must prove: exact parallax on planes, rounding vs
 // disocclusion holes, fills from the far side, clamps, overscan.
 #include <gtest/gtest.h>
 
