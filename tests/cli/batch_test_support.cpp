@@ -1,11 +1,15 @@
 #include "batch_test_support.h"
 
+#include <opencv2/core.hpp>
+
 #include <spawn.h>
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+
+#include "io/video.h"
 
 extern char** environ;
 
@@ -53,6 +57,27 @@ pid_t startS3d(const std::string& args) {
   if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
     return -1;
   return pid;
+}
+
+void writeBarVideos(const fs::path& dir, int frames, int boxX, int boxStep) {
+  VideoWriter color((dir / "color.mkv").string(), {64, 32}, 24, "FFV1");
+  VideoWriter depth((dir / "depth.mkv").string(), {64, 32}, 24, "FFV1");
+  VideoWriter packed((dir / "packed.mkv").string(), {128, 32}, 24, "FFV1");
+  for (int n = 0; n < frames; ++n) {
+    cv::Mat c(32, 64, CV_8UC3), d(32, 64, CV_8UC3, cv::Scalar::all(20));
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 64; ++x)
+        c.at<cv::Vec3b>(y, x) = {uchar(x * 3), uchar(y * 6), uchar(x == 10 + n ? 255 : 60)};
+    d(cv::Rect(boxX + boxStep * n, 8, 16, 16)).setTo(cv::Scalar::all(200));
+    color.write(c, n);
+    depth.write(d, n);
+    cv::Mat both;
+    cv::hconcat(c, d, both);
+    packed.write(both, n);
+  }
+  color.close();
+  depth.close();
+  packed.close();
 }
 
 }  // namespace s3d::test

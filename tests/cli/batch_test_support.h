@@ -20,6 +20,11 @@ namespace s3d::test {
 // frame n has its box at depth 4 + n % 5, so every frame differs.
 void writeSequence(const fs::path& dir, int first, int count, int width = 64, int height = 32);
 
+// dir/color.mkv, dir/depth.mkv and dir/packed.mkv (color | depth side by side): `frames`
+// frames of 64x32 in lossless FFV1, a bright bar moving one column per frame on a ramp, and
+// an 8-bit depth picture with a near box (code 200) on far codes 20 at x = boxX + boxStep * n.
+void writeBarVideos(const fs::path& dir, int frames, int boxX, int boxStep);
+
 // The input pattern of writeSequence.
 inline std::string seqPattern(const fs::path& dir) { return (dir / "seq.####.exr").string(); }
 

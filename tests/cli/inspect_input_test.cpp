@@ -16,29 +16,9 @@ const std::string kDepthFlags =
 
 class InspectInput : public CliTest {
  protected:
-  // color.mkv + depth.mkv and packed.mkv (color | depth side by side), 8 frames of 64x32 in
-  // lossless FFV1: a bright bar that moves one column per frame on a ramp, and a near box
-  // that moves with it on far depth, so that every frame differs.
-  void writeVideos() {
-    VideoWriter color((dir_ / "color.mkv").string(), {64, 32}, 24, "FFV1");
-    VideoWriter depth((dir_ / "depth.mkv").string(), {64, 32}, 24, "FFV1");
-    VideoWriter packed((dir_ / "packed.mkv").string(), {128, 32}, 24, "FFV1");
-    for (int n = 0; n < 8; ++n) {
-      cv::Mat c(32, 64, CV_8UC3), d(32, 64, CV_8UC3, cv::Scalar::all(20));
-      for (int y = 0; y < 32; ++y)
-        for (int x = 0; x < 64; ++x)
-          c.at<cv::Vec3b>(y, x) = {uchar(x * 3), uchar(y * 6), uchar(x == 10 + n ? 255 : 60)};
-      d(cv::Rect(20 + n, 8, 16, 16)).setTo(cv::Scalar::all(200));
-      color.write(c, n);
-      depth.write(d, n);
-      cv::Mat both;
-      cv::hconcat(c, d, both);
-      packed.write(both, n);
-    }
-    color.close();
-    depth.close();
-    packed.close();
-  }
+  // 8 frames of color, depth and packed video whose near box moves with the bar, so that
+  // every frame differs.
+  void writeVideos() { writeBarVideos(dir_, 8, 20, 1); }
 
   // Frame kFrame of the videos as decoded (so that any codec loss is in both inputs), saved
   // as 8-bit PNGs: frame.png (RGB) and depth.png (grey, the depth picture's first channel).

@@ -11,28 +11,8 @@ namespace {
 
 class VideoConvert : public CliTest {
  protected:
-  // A 10-frame 64x32 color video (a moving bright bar on a ramp) and an 8-bit depth video
-  // (near box codes 200 on far codes 20), both lossless FFV1 in .mkv.
-  void writeVideos() {
-    VideoWriter color((dir_ / "color.mkv").string(), {64, 32}, 24, "FFV1");
-    VideoWriter depth((dir_ / "depth.mkv").string(), {64, 32}, 24, "FFV1");
-    VideoWriter packed((dir_ / "packed.mkv").string(), {128, 32}, 24, "FFV1");
-    for (int n = 0; n < 10; ++n) {
-      cv::Mat c(32, 64, CV_8UC3), d(32, 64, CV_8UC3, cv::Scalar::all(20));
-      for (int y = 0; y < 32; ++y)
-        for (int x = 0; x < 64; ++x)
-          c.at<cv::Vec3b>(y, x) = {uchar(x * 3), uchar(y * 6), uchar(x == 10 + n ? 255 : 60)};
-      d(cv::Rect(24, 8, 16, 16)).setTo(cv::Scalar::all(200));
-      color.write(c, n);
-      depth.write(d, n);
-      cv::Mat both;
-      cv::hconcat(c, d, both);
-      packed.write(both, n);
-    }
-    color.close();
-    depth.close();
-    packed.close();
-  }
+  // 10 frames of color, depth and packed video (the box stands still).
+  void writeVideos() { writeBarVideos(dir_, 10, 24, 0); }
   static std::vector<std::string> pngs(const std::vector<int>& frames) {
     return eyeFileNames(frames, "png");
   }
