@@ -290,6 +290,33 @@ PassPlan planPasses(const Scene& scene, const FrameSettings& s) {
   return plan;
 }
 
+namespace {
+
+// Passes [from, to] of the table on r.out, as out.passes lets them run (planned and reset by
+// the caller), each timed; then the display image: 8 bits of the post chain's last image (the
+// tone map's part of the work), none when no post effect ran (the caller tone maps the
+// buffer itself).
+void walkPasses(FrameRun& r, Pass from, Pass to) {
+  cv::Mat display = std::move(r.out.post.display);  // keeps its pages
+  r.out.post = PostResult{};
+  PassPlan& plan = r.out.passes;
+  for (std::size_t i = std::size_t(from); i <= std::size_t(to); ++i) {
+    const FramePass& p = kPasses[i];
+    PassDecision& d = plan[p.id];
+    if (!d.runs) continue;
+    const auto t = Clock::now();
+    p.run(r, d);
+    d.ms = d.runs ? d.ms + msSince(t) : 0;
+  }
+  if (!r.display) return;
+  const auto t = Clock::now();
+  r.display->convertTo(display, CV_8UC3, 255.0);  // rounds to nearest, saturates
+  r.out.post.display = std::move(display);
+  plan[Pass::ToneMap].ms += msSince(t);
+}
+
+}  // namespace
+
 void runFramePasses(RenderedFrame& out, const Scene& scene, const SceneMeshes& meshes, const FrameSettings& settings,
                     AdaptationState& adaptation, const SceneLighting* lighting) {
   FrameRun r{out, scene, meshes, settings, adaptation, lighting};
@@ -297,29 +324,16 @@ void runFramePasses(RenderedFrame& out, const Scene& scene, const SceneMeshes& m
   out.shadowing = baseShadowing(settings, lighting, out.pose.items);
   r.view = frameViewSettings(settings, adaptation, r.exposure);
   r.view.shadowing = out.shadowing.lightmap ? &out.shadowing : nullptr;
-  cv::Mat display = std::move(out.post.display);  // keeps its pages
-  out.post = PostResult{};
+  out.passes = planPasses(scene, settings);
+  walkPasses(r, Pass(0), Pass(kPassCount - 1));
+}
 
-  PassPlan& plan = out.passes;
-  plan = planPasses(scene, settings);
-  for (const FramePass& p : kPasses) {
-    PassDecision& d = plan[p.id];
-    if (!d.runs) continue;
-    const auto t = Clock::now();
-    p.run(r, d);
-    d.ms = d.runs ? d.ms + msSince(t) : 0;
-  }
-
-  // The display image: 8 bits of the post chain's last image (the tone map's part of the work);
-  // none when no post effect ran, and the caller tone maps the buffer itself.
-  if (!r.display) {
-    out.post = PostResult{};
-    return;
-  }
-  const auto t = Clock::now();
-  r.display->convertTo(display, CV_8UC3, 255.0);  // rounds to nearest, saturates
-  out.post.display = std::move(display);
-  plan[Pass::ToneMap].ms += msSince(t);
+void runPostPasses(RenderedFrame& out, const Scene& scene, const SceneMeshes& meshes, const FrameSettings& settings,
+                   AdaptationState& adaptation) {
+  FrameRun r{out, scene, meshes, settings, adaptation, nullptr};
+  r.view = frameViewSettings(settings, adaptation, r.exposure);
+  out.passes = planPasses(scene, settings);
+  walkPasses(r, Pass::Exposure, Pass::Mlaa);
 }
 
 std::string explainPasses(const PassPlan& plan) {

@@ -67,6 +67,12 @@ PassPlan planPasses(const Scene& scene, const FrameSettings& settings);
 void runFramePasses(RenderedFrame& out, const Scene& scene, const SceneMeshes& meshes, const FrameSettings& settings,
                     AdaptationState& adaptation, const SceneLighting* lighting);
 
+// The passes from exposure to MLAA (the post chain) on a frame whose center view runFramePasses
+// rendered: out.passes gets their decisions and times (the other entries planned, not run),
+// out.post the display image. For timing the post chain alone.
+void runPostPasses(RenderedFrame& out, const Scene& scene, const SceneMeshes& meshes, const FrameSettings& settings,
+                   AdaptationState& adaptation);
+
 // One line per pass: "  run  shadow mask            1.23 ms  2 cascades of dynamic casters" or
 // "  skip bloom                            bloom off (--bloom)".
 std::string explainPasses(const PassPlan& plan);

@@ -3,7 +3,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -11,9 +10,6 @@
 
 namespace s3d {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 // srgbFromLinear on [0, 1] by a 4096-interval table, linearly interpolated (error < 1e-4 above
 // the linear toe, far below the 8-bit step): pow per channel would cost more than the chain.
@@ -41,43 +37,6 @@ void toneMapToSrgb(cv::Mat& img, ToneCurve curve) {
       p[x] = srgbEncode(mapped);  // NaN -> 0
     }
   });
-}
-
-void runPostChain(PostResult& out, PostScratch& m, const cv::Mat& buffer, double bufferExposure,
-                  const cv::Mat* velocity, const PostSettings& s) {
-  cv::Mat display = std::move(out.display);  // keeps its pages
-  out = PostResult{};
-  auto t = Clock::now();
-  const cv::Mat* hdr = &buffer;
-  if (s.motionBlur && velocity) {
-    motionBlur(m.blurred, buffer, *velocity, s.motion);
-    hdr = &m.blurred;
-    out.motionBlurMs = msSince(t);
-  }
-  t = Clock::now();
-  hdr->convertTo(m.exposed, CV_32F, bufferExposure);
-  if (s.bloom) {
-    out.bloomHadSource = addBloom(m.exposed, m.bloom, s.bloomSettings);
-    out.bloomMs = msSince(t);
-  }
-  t = Clock::now();
-  cv::Mat& img = m.exposed;  // tone mapped and sRGB-encoded in place
-  toneMapToSrgb(img, s.curve);
-  out.toneMapMs = msSince(t);
-  if (s.grade) {
-    t = Clock::now();
-    applyLut(img, s.lut);
-    out.gradeMs = msSince(t);
-  }
-  const cv::Mat* final = &img;
-  if (s.mlaa) {
-    t = Clock::now();
-    out.mlaaPixels = mlaa(m.antialiased, img, m.mlaa, s.mlaaSettings);
-    final = &m.antialiased;
-    out.mlaaMs = msSince(t);
-  }
-  final->convertTo(display, CV_8UC3, 255.0);  // rounds to nearest, saturates
-  out.display = std::move(display);
 }
 
 }  // namespace s3d

@@ -2,8 +2,9 @@
 // The post chain of the center view, HDR buffer in, display image out:
 //   motion blur (HDR, dynamic objects only) -> exposure -> bloom (HDR) -> tone map ->
 //   sRGB encode -> colour grading (3D LUT, display-encoded) -> MLAA (display-encoded) -> 8 bits.
-// Each step is optional (PostSettings) and timed (PostResult). The written center EXR stays
-// the unprocessed render, so stereo conversion and comparisons see the renderer's radiance.
+// Each step is optional (PostSettings); a frame runs them as passes of its pass table
+// (render/frame/passes.cpp), which times each. The written center EXR stays the unprocessed
+// render, so stereo conversion and comparisons see the renderer's radiance.
 
 #include <opencv2/core.hpp>
 
@@ -39,15 +40,8 @@ void toneMapToSrgb(cv::Mat& img, ToneCurve curve);
 
 struct PostResult {
   cv::Mat display;  // CV_8UC3, RGB order, sRGB (reused from call to call)
-  double motionBlurMs = 0, bloomMs = 0, toneMapMs = 0, gradeMs = 0, mlaaMs = 0;  // runPostChain's (a frame's are in its pass plan)
   bool bloomHadSource = false;
   long long mlaaPixels = 0;
 };
-
-// `buffer` (CV_32FC3, s * radiance, the shown columns), `bufferExposure` = k / s > 0,
-// `velocity` CV_32FC2 of buffer's size or null (no motion blur then). A rendered frame runs
-// the same steps one by one from its pass table (render/frame/passes.cpp).
-void runPostChain(PostResult& out, PostScratch& scratch, const cv::Mat& buffer, double bufferExposure,
-                  const cv::Mat* velocity, const PostSettings& s);
 
 }  // namespace s3d

@@ -156,7 +156,9 @@ void BM_ProxyShadowMap256(benchmark::State& state) {
 // and the stereo conversion of the center view into both eyes.
 void BM_PostChain(benchmark::State& state) {
   const Clip& c = clip("track.json");
-  const RenderedFrame& f = trackFrame();
+  AdaptationState a;
+  RenderedFrame f;  // its own: the post passes write into it
+  renderTrack(f, c, a);
   const bool withStereo = state.range(0) == 1;
   const Camera& cam = f.pose.camera;
   StereoRig rig;
@@ -166,16 +168,12 @@ void BM_PostChain(benchmark::State& state) {
   const EyeView eyes[2] = {{"left", -0.5}, {"right", 0.5}};
   std::vector<EyeResult> out;
   cv::Mat rgba;
-  PostResult post;
-  PostScratch scratch;
   // Frame 24 has no pixel above the clip's bloom threshold (the floodlights are behind the
   // camera): a lower threshold here so that the chain's bloom does its full work.
-  PostSettings settings = c.settings.post;
-  settings.bloomSettings.threshold = 0.5f;
+  FrameSettings settings = c.settings;
+  settings.post.bloomSettings.threshold = 0.5f;
   auto once = [&] {
-    const LogLuminance m = averageLogLuminance(f.center.buffer);
-    benchmark::DoNotOptimize(m.average);
-    runPostChain(post, scratch, f.center.buffer, f.exposure.bufferExposure, &f.velocity, settings);
+    runPostPasses(f, c.scene, c.meshes, settings, a);  // exposure (log luminance) to MLAA
     if (withStereo) {
       cv::cvtColor(f.center.buffer, rgba, cv::COLOR_RGB2RGBA);
       reproject(out, rgba, f.center.gbuffer.depth, {}, rig, eyes, cam.width, {});
@@ -183,12 +181,9 @@ void BM_PostChain(benchmark::State& state) {
   };
   once();  // first touch of the pages
   for (auto _ : state) once();
-  state.counters["motionBlurMs"] = post.motionBlurMs;
-  state.counters["bloomMs"] = post.bloomMs;
-  state.counters["toneMapMs"] = post.toneMapMs;
-  state.counters["gradeMs"] = post.gradeMs;
-  state.counters["mlaaMs"] = post.mlaaMs;
-  state.counters["bloomRan"] = post.bloomHadSource;
+  for (const Pass p : {Pass::Exposure, Pass::MotionBlur, Pass::Bloom, Pass::ToneMap, Pass::ColorGrade, Pass::Mlaa})
+    state.counters[std::string(passName(p)) + " ms"] = f.passes[p].ms;
+  state.counters["bloomRan"] = f.post.bloomHadSource;
 }
 
 void BM_SplitScreen(benchmark::State& state) {
