@@ -141,28 +141,28 @@ std::vector<int> selectedFrames(const ConvertOptions& o, FramePlan& plan, const 
 // output that exists is whole, so a resumed run has nothing to do, not even reading on.
 std::vector<int> framesToConvert(const ConvertOptions& o, const OutputSet& outputs, bool videoOut,
                                  const std::vector<int>& selected, FramePlan& plan) {
-  std::vector<int> todo;
+  std::vector<int> toConvert;
   if (o.resume && videoOut && std::filesystem::exists(o.output)) {
     plan.toEnd = false;
-    return todo;
+    return toConvert;
   }
   for (int frame : selected) {
     if (!o.resume || videoOut) {
-      todo.push_back(frame);
+      toConvert.push_back(frame);
     } else if (!frameComplete(outputs, frame)) {
       removeStaleTemporaries(outputs, frame);
-      todo.push_back(frame);
+      toConvert.push_back(frame);
     }
   }
-  return todo;
+  return toConvert;
 }
 
-RunSummary startSummary(const ConvertOptions& o, size_t selected, size_t todo) {
+RunSummary startSummary(const ConvertOptions& o, size_t selected, size_t toConvert) {
   RunSummary summary;
   summary.threads = effectiveThreads();
   summary.maxInFlight = o.maxInFlight.value_or(static_cast<size_t>(summary.threads) + 1);
   summary.selected = selected;
-  summary.skipped = selected - todo;
+  summary.skipped = selected - toConvert;
   summary.chunk = o.chunkText;
   return summary;
 }
@@ -222,7 +222,7 @@ PipelineOptions pipelineOptions(const ConvertOptions& o, const RunSummary& summa
 // Ends the run: closes the video (a stopped run leaves none), writes --stats and --summary,
 // prints the summary, and rethrows the error that stopped the run. Returns the exit code.
 int finishRun(const ConvertOptions& o, RunSummary& summary, std::optional<VideoOutput>& video,
-              const nlohmann::json& frameStats, const std::vector<int>& todo, bool chatty,
+              const nlohmann::json& frameStats, const std::vector<int>& toConvert, bool chatty,
               std::chrono::steady_clock::time_point started) {
   const PipelineResult& result = summary.pipeline;
   const bool stopped = !result.failures.empty() && !o.keepGoing;
@@ -233,7 +233,7 @@ int finishRun(const ConvertOptions& o, RunSummary& summary, std::optional<VideoO
   summary.wallS = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   summary.peakRssBytes = peakRssBytes();
   if (!o.summaryPath.empty())
-    writeJsonFile(o.summaryPath, runSummaryJson(summary), todo.empty() ? 0 : todo.back());
+    writeJsonFile(o.summaryPath, runSummaryJson(summary), toConvert.empty() ? 0 : toConvert.back());
   if (chatty) printRunSummary(summary, stderr);
   if (stopped) std::rethrow_exception(result.failures.front().error);
   return summary.exitCode;
@@ -251,21 +251,21 @@ int runConvert(ConvertOptions& o) {
   FrameInput input(o.stereo, plan);
   const std::vector<int> selected = selectedFrames(o, plan, input);
   const OutputSet outputs{out.layout, o.output, out.eyes, o.diagnosticsDir, plan.sequence};
-  const std::vector<int> todo = framesToConvert(o, outputs, out.video, selected, plan);
-  RunSummary summary = startSummary(o, selected.size(), todo.size());
+  const std::vector<int> toConvert = framesToConvert(o, outputs, out.video, selected, plan);
+  RunSummary summary = startSummary(o, selected.size(), toConvert.size());
 
   const bool chatty = plan.sequence && !o.quiet;
-  Progress progress(progressModeFor(stderr, !chatty), todo.size(), o.progressEvery);
+  Progress progress(progressModeFor(stderr, !chatty), toConvert.size(), o.progressEvery);
   std::optional<VideoOutput> video;
   if (out.video)
     video.emplace(o.output, o.codec, o.fps.value_or(plan.video && input.videoFps() > 0 ? input.videoFps() : 24));
   TemporalState temporal;  // fresh for this run (a chunk is a run)
   nlohmann::json frameStats = nlohmann::json::array();
-  summary.pipeline = runPipeline(todo, convertStages(o, settings, out.layout, input, temporal, video),
+  summary.pipeline = runPipeline(toConvert, convertStages(o, settings, out.layout, input, temporal, video),
                                  pipelineOptions(o, summary, plan, selected),
                                  recordFrame(o, summary, progress, frameStats));
   progress.finish();
-  return finishRun(o, summary, video, frameStats, todo, chatty, started);
+  return finishRun(o, summary, video, frameStats, toConvert, chatty, started);
 }
 
 }  // namespace
