@@ -152,7 +152,10 @@ Bins binsOf(ItemBuffer& it) {
 }  // namespace
 }  // namespace s3d
 
+// AVX-512 does not pay: runs break at rounding holes and depth edges, so a far larger share
+// of groups of 16 than of 8 stop the fast loop and place only their leading lanes.
 #define S3D_KERNEL_FILE "stereo/scatter_kernel.inl"
+#define S3D_KERNEL_NO_AVX512
 #include "stereo/simd/for_each_isa.h"
 
 namespace s3d {
@@ -163,8 +166,7 @@ namespace {
 template <bool AllScattered>
 void scatterRow(ItemBuffer& it, Walk& w, const float* dPx, const float* key, int srcWidth,
                 float k, float origin, float hi, int bins) {
-  // AVX-512 does not pay: runs break at rounding holes and depth edges, so a far larger share
-  // of groups of 16 than of 8 stop the fast loop and place only their leading lanes.
+  // No AVX-512 instantiation (see the kernel's include above): AVX2's serves there.
   const auto groups = AllScattered
                           ? pickKernel(sse2::scatterGroupsAllScattered, avx2::scatterGroupsAllScattered,
                                        avx2::scatterGroupsAllScattered)

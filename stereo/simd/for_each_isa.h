@@ -4,6 +4,8 @@
 // namespace s3d::<isa> (s3d::sse2, s3d::avx2, s3d::avx512) holding the lane type and its
 // operations (lanes.inl), then the kernel, whose functions carry S3D_TARGET. Types that the
 // instantiations share (their parameter structs) are declared before, in namespace s3d.
+// A kernel where AVX-512 does not pay also defines S3D_KERNEL_NO_AVX512: no s3d::avx512
+// instantiation is compiled, and its dispatch passes the AVX2 one in that slot.
 // No include guard: a .cpp includes it once, for its one kernel file.
 #if !defined(S3D_KERNEL_FILE)
 #error "define S3D_KERNEL_FILE before including stereo/simd/for_each_isa.h"
@@ -35,6 +37,7 @@ namespace s3d::avx2 {
 #undef S3D_LANES
 #undef S3D_TARGET
 
+#if !defined(S3D_KERNEL_NO_AVX512)
 #define S3D_LANES 16
 #define S3D_TARGET __attribute__((target("avx512f,avx512vl,avx512dq,avx512bw")))
 namespace s3d::avx512 {
@@ -43,5 +46,7 @@ namespace s3d::avx512 {
 }  // namespace s3d::avx512
 #undef S3D_LANES
 #undef S3D_TARGET
+#endif
 
 #undef S3D_KERNEL_FILE
+#undef S3D_KERNEL_NO_AVX512
