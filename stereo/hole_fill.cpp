@@ -112,17 +112,8 @@ namespace {
 // walk ahead) still reads.
 // The pairs of [j, end) without a link, appended at out; returns the new end of the list.
 int32_t* listUnlinkedIn(const float* link, int j, int end, int32_t* out) {
-  // Links are 1.f or 0.f: as int32 they saturate to 0x7fff / 0 when packed to int16, and
-  // to 0x7f / 0 as bytes; one byte compare with zero marks the unlinked ones.
-  for (; j + 16 <= end; j += 16) {
-    const __m128i l0 = _mm_castps_si128(_mm_loadu_ps(link + j));
-    const __m128i l1 = _mm_castps_si128(_mm_loadu_ps(link + j + 4));
-    const __m128i l2 = _mm_castps_si128(_mm_loadu_ps(link + j + 8));
-    const __m128i l3 = _mm_castps_si128(_mm_loadu_ps(link + j + 12));
-    const __m128i bytes = _mm_packs_epi16(_mm_packs_epi32(l0, l1), _mm_packs_epi32(l2, l3));
-    unsigned m = unsigned(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_setzero_si128())));
-    for (; m != 0; m &= m - 1) *out++ = j + std::countr_zero(m);
-  }
+  for (; j + 16 <= end; j += 16)
+    for (unsigned m = zeroFlags16(link + j); m != 0; m &= m - 1) *out++ = j + std::countr_zero(m);
   for (; j < end; ++j)
     if (link[j] == 0.f) *out++ = j;
   return out;

@@ -26,16 +26,7 @@ inline int firstBelow(const float* v, int j, int limit, float flag) {
 
 // The first index >= j where v is 0 (the padding guarantees one).
 inline int firstZero(const float* v, int j) {
-  // Chains are long: 16 flags per test (as int32 they saturate to 0x7fff / 0 when packed to
-  // int16, and to 0x7f / 0 as bytes).
-  for (;; j += 16) {
-    const __m128i l0 = _mm_castps_si128(_mm_loadu_ps(v + j));
-    const __m128i l1 = _mm_castps_si128(_mm_loadu_ps(v + j + 4));
-    const __m128i l2 = _mm_castps_si128(_mm_loadu_ps(v + j + 8));
-    const __m128i l3 = _mm_castps_si128(_mm_loadu_ps(v + j + 12));
-    const __m128i bytes = _mm_packs_epi16(_mm_packs_epi32(l0, l1), _mm_packs_epi32(l2, l3));
-    if (_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_setzero_si128())) != 0) break;
-  }
+  while (zeroFlags16(v + j) == 0) j += 16;  // chains are long: 16 flags per test
   const __m128 zero = _mm_setzero_ps();
   for (;; j += 4) {
     const int m = _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(v + j), zero));

@@ -9,6 +9,8 @@
 // occupied bin is Source unless a fill said otherwise, an empty bin is Empty whatever cls
 // holds (binClass).
 
+#include <immintrin.h>
+
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -29,6 +31,17 @@ inline int floorToInt(float v) {
 
 // Zeros after the last bin's link and `same` (itself 0): scans read 16 flags at a time.
 inline constexpr int kLinkPadding = 16;
+
+// Bit q set where flag v[q] (ItemBuffer::link or same: exactly 1.f or 0.f) is 0, for 16 flags
+// at once: as int32 they saturate to 0x7fff / 0 when packed to int16, and to 0x7f / 0 as bytes.
+inline unsigned zeroFlags16(const float* v) {
+  const __m128i l0 = _mm_castps_si128(_mm_loadu_ps(v));
+  const __m128i l1 = _mm_castps_si128(_mm_loadu_ps(v + 4));
+  const __m128i l2 = _mm_castps_si128(_mm_loadu_ps(v + 8));
+  const __m128i l3 = _mm_castps_si128(_mm_loadu_ps(v + 12));
+  const __m128i bytes = _mm_packs_epi16(_mm_packs_epi32(l0, l1), _mm_packs_epi32(l2, l3));
+  return unsigned(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_setzero_si128())));
+}
 
 // Stale entries after the last bin of newX, oldX and key: the raster computes whole groups
 // of four pixels past the end of a range and discards the extra ones.
