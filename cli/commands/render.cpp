@@ -2,8 +2,11 @@
 // DIR/center.####.exr (half RGBA + float Z + float object id, the rig in the header so that
 // `s3d convert` needs no rig flags) and DIR/display.####.png (tone-mapped sRGB); with
 // --truth the true eyes DIR/left.####.exr and DIR/right.####.exr (same channels); with
-// --stereo the eyes s3d synthesizes from the center view, DIR/synth/left.####.exr and
-// DIR/synth/right.####.exr. Frames are rendered in order: exposure adapts from frame to
+// --stereo the eyes s3d synthesizes from the center view: DIR/synth/left.####.exr and
+// DIR/synth/right.####.exr (linear, the center EXR's radiance reprojected, as `s3d convert` of it
+// gives) and the finished DIR/synth/left.####.png and DIR/synth/right.####.png, made by the
+// stereo stage of the post chain at --stereo-at (cli/pipeline/stereo_stage.h). With --truth the
+// true eyes also get their finished left.####.png and right.####.png. Frames are rendered in order: exposure adapts from frame to
 // frame, starting at the first frame rendered. Shadows (cascades, mask, proxies, lightmaps)
 // are on and run where the scene has what they need; post effects are opt-in; --explain
 // prints each frame's passes with why they ran or not and their times.
@@ -19,6 +22,7 @@
 #include "cli/commands/stereo_flags.h"
 #include "cli/pipeline/render_output.h"
 #include "cli/pipeline/render_setup.h"
+#include "cli/pipeline/stereo_stage.h"
 #include "io/sequence.h"
 #include "render/frame/render_frame.h"
 #include "render/frame/split_screen.h"
@@ -35,6 +39,7 @@ struct RenderOptions {
   std::string framesText;
   FrameSettings frame;
   bool stereo = false;
+  PostCut stereoAt = PostCut::Display;
   bool quiet = false;
   bool explain = false;
   std::string lightmapCache;  // empty = the user's cache folder; "none" = no cache
@@ -46,8 +51,14 @@ struct RenderOptions {
   std::string probeCache = defaultProbeCacheDir().string();  // empty: no cache
 };
 
-void printExplain(int frame, const RenderedFrame& rf) {
-  std::printf("frame %d passes:\n%s", frame, explainPasses(rf.passes).c_str());
+// The frame's passes, with the stereo stage (when it ran) at its cut.
+void printExplain(int frame, const RenderedFrame& rf, const StereoStage* stage, PostCut cut) {
+  std::string text;
+  for (std::size_t i = 0; i < kPassCount; ++i) {
+    if (stage && Pass(i) == firstPassAfter(cut)) text += explainStereoStage(*stage, cut);
+    text += explainPass(passName(Pass(i)), rf.passes.passes[i]);
+  }
+  std::printf("frame %d passes:\n%s", frame, text.c_str());
   if (rf.passes.runs(Pass::ShadowMask)) {
     const ShadowMaskStats& st = rf.center.shadowing.stats;
     std::printf("  shadow mask: %lld of %lld blocks on edges, %.1f%% of pixels re-evaluated at full resolution\n",
@@ -91,7 +102,9 @@ int runRender(const RenderOptions& o) {
   setupOptions.shadowDistanceM = o.shadowDistanceM;
   setupOptions.noPost = o.noPost;
   setupOptions.quiet = o.quiet;
-  const std::unique_ptr<RenderSetup> setup = prepareRender(scene, meshes, o.frame, setupOptions);
+  FrameSettings base = o.frame;
+  if (o.stereo) base.cut = o.stereoAt;
+  const std::unique_ptr<RenderSetup> setup = prepareRender(scene, meshes, base, setupOptions);
   const FrameSettings& settings = setup->settings;
   const SceneLighting& lighting = setup->lighting;
   if (!scene.viewports.empty() || o.viewports > 1) {
@@ -102,22 +115,31 @@ int runRender(const RenderOptions& o) {
   AdaptationState adaptation;
   RenderedFrame rf;
   std::vector<EyeResult> synth;
+  StereoStage stage;
   for (int frame : frames) {
     const auto start = std::chrono::steady_clock::now();
     renderFrame(rf, scene, meshes, frame, settings, adaptation, &lighting);
     const cv::Mat centerRadiance = writeRenderedFrame(dir, rf, scene, settings);
     double stereoMs = 0;
-    if (o.stereo) stereoMs = writeSynthesizedEyes(dir / "synth", rf, centerRadiance, scene, synth);
+    if (o.stereo) {
+      stereoMs = writeSynthesizedEyes(dir / "synth", rf, centerRadiance, scene, synth);
+      runStereoStage(stage, rf, scene, settings);
+      writeFinishedEyes(dir / "synth", stage, frame);
+    }
     if (!o.quiet) {
       const double totalMs =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
       const ViewTimes& t = rf.center.times;
       std::printf("frame %d: center %.1f ms (raster %.1f, shade %.1f, store %.1f)%s, %.0f ms with writing\n",
                   frame, t.rasterMs + t.shadeMs + t.storeMs, t.rasterMs, t.shadeMs, t.storeMs,
-                  o.stereo ? (", stereo " + std::to_string(int(stereoMs + 0.5)) + " ms").c_str() : "",
+                  o.stereo ? (", stereo " + std::to_string(int(stereoMs + 0.5)) + " ms (linear eyes), stage at " +
+                              postCutName(o.stereoAt) + " " + std::to_string(int(stage.reprojectMs + stage.postMs + 0.5)) +
+                              " ms")
+                                 .c_str()
+                           : "",
                   totalMs);
     }
-    if (o.explain) printExplain(frame, rf);
+    if (o.explain) printExplain(frame, rf, o.stereo ? &stage : nullptr, o.stereoAt);
     std::fflush(stdout);
   }
   return 0;
@@ -134,6 +156,11 @@ Command addRenderCommand(CLI::App& root) {
   addClipFrameOptions(*app, o->framesText, f);
   app->add_flag("--truth", f.truth, "Also render the true left and right eyes");
   app->add_flag("--stereo", o->stereo, "Also synthesize both eyes from the center view (DIR/synth/)");
+  std::vector<std::pair<std::string, PostCut>> cuts;
+  for (PostCut c : allPostCuts()) cuts.emplace_back(postCutName(c), c);
+  addEnumOption(*app, "--stereo-at", o->stereoAt, cuts,
+                "Where the stereo stage sits in the post chain: hdr (each eye runs the whole chain), after-motion-blur, "
+                "after-bloom, before-mlaa or display (the finished center is reprojected; default, the talk's)");
   std::vector<std::pair<std::string, HdrFormat>> formats;
   for (HdrFormat h : allHdrFormats()) formats.emplace_back(std::string(hdrFormatName(h)), h);
   addEnumOption(*app, "--hdr-format", f.format, formats, "Render target format (default 16f)");

@@ -56,6 +56,14 @@ std::filesystem::path framePath(const std::filesystem::path& dir, const char* na
   return dir / expandPattern(std::string(name) + ".####." + ext, frame);
 }
 
+// An 8-bit sRGB display image (a post chain's result) as PNG.
+void writeDisplay(const std::filesystem::path& path, const cv::Mat& srgb8, int frame) {
+  ImageToWrite display;
+  display.pixels = srgb8;
+  display.attributes = {kNoTimestamp};
+  writeImage(path.string(), display, frame, PixelType::UInt8);
+}
+
 }  // namespace
 
 StereoRig stereoRigOf(const Camera& cam, const ClipStereo& stereo) {
@@ -90,26 +98,28 @@ cv::Mat writeRenderedFrame(const std::filesystem::path& dir, const RenderedFrame
   cv::Mat centerRadiance = sceneRadianceRgba(f.center, f.exposure.preExposure);
   writeView(framePath(dir, "center", frame, "exr"), centerRadiance, f.center, cam, scene, f, settings.format);
 
-  ImageToWrite display;
-  const cv::Mat shown = f.center.buffer.colRange(cam.overscanPx, cam.overscanPx + cam.width);
-  display.pixels = f.post.display.empty() ? toDisplaySrgb8(shown, f.exposure.bufferExposure) : f.post.display;
-  display.attributes = {kNoTimestamp};
-  writeImage(framePath(dir, "display", frame, "png").string(), display, frame, PixelType::UInt8);
+  writeDisplay(framePath(dir, "display", frame, "png"), f.post.result.display, frame);
 
-  if (f.left)
+  if (f.left) {
     writeView(framePath(dir, "left", frame, "exr"), sceneRadianceRgba(*f.left, f.exposure.preExposure), *f.left,
               f.leftCamera, scene, f, settings.format);
-  if (f.right)
+    writeDisplay(framePath(dir, "left", frame, "png"), f.leftPost.result.display, frame);
+  }
+  if (f.right) {
     writeView(framePath(dir, "right", frame, "exr"), sceneRadianceRgba(*f.right, f.exposure.preExposure), *f.right,
               f.rightCamera, scene, f, settings.format);
+    writeDisplay(framePath(dir, "right", frame, "png"), f.rightPost.result.display, frame);
+  }
   return centerRadiance;
 }
 
+void writeFinishedEyes(const std::filesystem::path& dir, const StereoStage& st, int frame) {
+  writeDisplay(framePath(dir, "left", frame, "png"), st.post[0].result.display, frame);
+  writeDisplay(framePath(dir, "right", frame, "png"), st.post[1].result.display, frame);
+}
+
 void writeSplitDisplay(const std::filesystem::path& dir, const cv::Mat& buffer, double bufferExposure, int frame) {
-  ImageToWrite display;
-  display.pixels = toDisplaySrgb8(buffer, bufferExposure);
-  display.attributes = {kNoTimestamp};
-  writeImage(framePath(dir, "display", frame, "png").string(), display, frame, PixelType::UInt8);
+  writeDisplay(framePath(dir, "display", frame, "png"), toDisplaySrgb8(buffer, bufferExposure), frame);
 }
 
 double writeSynthesizedEyes(const std::filesystem::path& dir, const RenderedFrame& f, const cv::Mat& centerRadiance,

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "cli/pipeline/stereo_stage.h"
 #include "render/frame/render_frame.h"
 #include "render/scene/scene.h"
 #include "stereo/reproject.h"
@@ -18,8 +19,9 @@ StereoRig stereoRigOf(const Camera& cam, const ClipStereo& stereo);
 // A view's buffer back in scene units (buffer / pre-exposure) as CV_32FC4 RGBA, alpha 1.
 cv::Mat sceneRadianceRgba(const RenderedView& view, double preExposure);
 
-// Writes DIR/center.####.exr, DIR/display.####.png and, when rendered, DIR/left.####.exr and
-// DIR/right.####.exr (#### = the frame number). EXRs: half RGBA (scene-referred linear), float
+// Writes DIR/center.####.exr, DIR/display.####.png and, when rendered, the true eyes
+// DIR/left.####.exr and DIR/right.####.exr with their finished DIR/left.####.png and
+// DIR/right.####.png (each eye's own post chain; #### = the frame number). EXRs: half RGBA (scene-referred linear), float
 // Z (planar depth, +inf for sky) and float "id" (object id, 0 for sky); header attributes
 // s3d:fovDeg, s3d:interaxial, s3d:convergence, s3d:zMin, s3d:dBackPx, s3d:dFrontPx (the clamps
 // that are on), s3d:near, s3d:far, s3d:overscanPx, s3d:eyeK, s3d:exposure, s3d:preExposure and
@@ -27,6 +29,9 @@ cv::Mat sceneRadianceRgba(const RenderedView& view, double preExposure);
 // Returns the center view's radiance as written (sceneRadianceRgba), for writeSynthesizedEyes.
 cv::Mat writeRenderedFrame(const std::filesystem::path& dir, const RenderedFrame& f, const Scene& scene,
                            const FrameSettings& settings);
+
+// Writes the stereo stage's finished eyes as DIR/left.####.png and DIR/right.####.png.
+void writeFinishedEyes(const std::filesystem::path& dir, const StereoStage& st, int frame);
 
 // Writes a split-screen frame's composite as DIR/display.####.png (tone-mapped sRGB).
 void writeSplitDisplay(const std::filesystem::path& dir, const cv::Mat& buffer, double bufferExposure, int frame);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iterator>
+#include <stdexcept>
 
 #include "render/frame/render_frame.h"
 
@@ -66,28 +67,47 @@ std::vector<ObjectMotion> objectMotions(const Scene& scene, const SceneMeshes& m
   return m;
 }
 
+// One image's way through the post chain: the center's, a true eye's or a synthesized eye's.
+struct PostRun {
+  ViewPost& state;
+  const cv::Mat* hdr = nullptr;       // the chain's HDR image (buffer units): the source or its motion-blurred copy
+  bool exposed = false;               // state.scratch.exposed holds *hdr times the exposure
+  const cv::Mat* display = nullptr;   // the display-encoded image so far (from ToneMap on)
+  const cv::Mat* velocity = nullptr;  // the motion of *hdr's pixels (null: the center's, made when needed)
+  cv::Rect shown;                     // the part of the chain's image that the display image shows
+  cv::Mat source, velocityPart;       // the center's buffer and velocity without the margins, when the chain works on that
+};
+
 // Everything the passes of one frame read and write, from the first pass to the last.
 struct FrameRun {
-  RenderedFrame& out;
+  RenderedFrame* out;                // null for a post chain alone (runPostFrom)
   const Scene& scene;
   const SceneMeshes& meshes;
   const FrameSettings& s;
-  AdaptationState& adaptation;
+  AdaptationState* adaptation;       // the exposure pass's (null where it does not run)
   const SceneLighting* lighting;
+  PostRun* post;                     // the image the post passes work on
+  const FrameExposure* frameExposure;  // out->exposure (set by the Exposure pass), or a post chain's alone
+  PostImage* capture;                // where the chain's image goes at the cut settings.cut names (null: nowhere)
+  bool motionBlurRuns = false;       // in the plan being walked
   ExposureSettings exposure{};       // this frame's (frameViewSettings)
   ViewSettings view{};               // every view's; the shadow and probe passes attach their results
-  cv::Mat shown{};                   // the center buffer without its overscan margins (from Exposure on)
-  const cv::Mat* hdr = nullptr;      // the post chain's HDR image: `shown` or its motion-blurred copy
-  bool exposed = false;              // out.postScratch.exposed holds *hdr times the exposure
-  const cv::Mat* display = nullptr;  // the display-encoded image so far (from ToneMap on)
-  const Camera& cam() const { return out.pose.camera; }
+  const Camera& cam() const { return out->pose.camera; }
 };
 
 // The post chain's input times the exposure, once, by the first pass that needs it.
 void exposeForDisplay(FrameRun& r) {
-  if (r.exposed) return;
-  r.hdr->convertTo(r.out.postScratch.exposed, CV_32F, r.out.exposure.bufferExposure);
-  r.exposed = true;
+  PostRun& p = *r.post;
+  if (p.exposed) return;
+  p.hdr->convertTo(p.state.scratch.exposed, CV_32F, r.frameExposure->bufferExposure);
+  p.exposed = true;
+}
+
+// The camera of `cam` one frame earlier.
+Camera previousCamera(const FrameRun& r, const Camera& cam) {
+  Camera prev = cam;
+  prev.pose = cameraPoseAt(r.scene, r.meshes, r.out->pose.timeS - 1.0 / r.scene.frames.fps);
+  return prev;
 }
 
 // --- Decisions: from the scene and the settings alone; `before` holds those of the passes before.
@@ -151,83 +171,126 @@ void renderProxyMap(FrameRun& r, PassDecision& d) {
     d = skip("no scene lighting prepared");
     return;
   }
-  renderProxyShadowMap(r.out.proxyMap, r.lighting->proxies, r.scene.sun.direction, r.cam().pose.position, r.s.proxy);
-  r.out.shadowing.proxyMap = &r.out.proxyMap;
-  r.view.shadowing = &r.out.shadowing;
+  renderProxyShadowMap(r.out->proxyMap, r.lighting->proxies, r.scene.sun.direction, r.cam().pose.position, r.s.proxy);
+  r.out->shadowing.proxyMap = &r.out->proxyMap;
+  r.view.shadowing = &r.out->shadowing;
 }
 
 void renderCascades(FrameRun& r, PassDecision&) {
-  buildCascades(r.out.cascades, r.cam(), r.scene.sun.direction, dynamicItems(r.out.pose.items), r.s.cascades);
-  r.out.shadowing.cascades = &r.out.cascades;
-  r.view.shadowing = &r.out.shadowing;
+  buildCascades(r.out->cascades, r.cam(), r.scene.sun.direction, dynamicItems(r.out->pose.items), r.s.cascades);
+  r.out->shadowing.cascades = &r.out->cascades;
+  r.view.shadowing = &r.out->shadowing;
 }
 
-void rasterizeCenter(FrameRun& r, PassDecision&) { rasterizeView(r.out.center, r.out.pose.items, r.cam(), r.view); }
+void rasterizeCenter(FrameRun& r, PassDecision&) { rasterizeView(r.out->center, r.out->pose.items, r.cam(), r.view); }
 
-void maskCenter(FrameRun& r, PassDecision&) { shadowMaskView(r.out.center, r.view); }
+void maskCenter(FrameRun& r, PassDecision&) { shadowMaskView(r.out->center, r.view); }
 
 void probeLookupCenter(FrameRun& r, PassDecision&) {
-  prepareProbeFrame(r.out.probeFrame, *r.s.probes, r.out.pose.items, r.s.probeLookup, r.scene.probes.timeAveraging,
-                    r.out.probeHistory);
+  prepareProbeFrame(r.out->probeFrame, *r.s.probes, r.out->pose.items, r.s.probeLookup, r.scene.probes.timeAveraging,
+                    r.out->probeHistory);
   r.view.probes = r.s.probes;
-  r.view.probeFrame = &r.out.probeFrame;
-  probeLookupView(r.out.center, r.scene, r.cam(), r.view);
+  r.view.probeFrame = &r.out->probeFrame;
+  probeLookupView(r.out->center, r.scene, r.cam(), r.view);
 }
 
-void shadeCenter(FrameRun& r, PassDecision&) { shadeView(r.out.center, r.scene, r.cam(), r.view); }
+void shadeCenter(FrameRun& r, PassDecision&) { shadeView(r.out->center, r.scene, r.cam(), r.view); }
 
-void storeCenter(FrameRun& r, PassDecision&) { storeView(r.out.center, r.view); }
+void storeCenter(FrameRun& r, PassDecision&) { storeView(r.out->center, r.view); }
 
 // Measured on the buffer the output shows (without the overscan margins), then brought back to
-// scene units by advanceExposure.
+// scene units by advanceExposure. The chain then works on that part of the buffer, or on all of
+// it when the frame hands its image over at a cut (the margins are the reprojection's).
 void adaptExposure(FrameRun& r, PassDecision&) {
   const Camera& cam = r.cam();
-  r.shown = r.out.center.buffer.colRange(cam.overscanPx, cam.overscanPx + cam.width);
+  const cv::Mat& buffer = r.out->center.buffer;
+  const cv::Rect shown(cam.overscanPx, 0, cam.width, buffer.rows);
   const LogLuminance m = averageLogLuminance(
-      r.shown, bufferLogLuminanceSettings(r.view.preExposure, hdrFormatMaxLuminance(r.s.format), r.exposure));
-  r.out.exposure = advanceExposure(r.adaptation, m.average, r.view.preExposure, 1.0 / r.scene.frames.fps, r.exposure);
-  r.hdr = &r.shown;
+      buffer(shown), bufferLogLuminanceSettings(r.view.preExposure, hdrFormatMaxLuminance(r.s.format), r.exposure));
+  r.out->exposure = advanceExposure(*r.adaptation, m.average, r.view.preExposure, 1.0 / r.scene.frames.fps, r.exposure);
+  if (r.s.cut) {
+    r.post->hdr = &buffer;
+    r.post->shown = shown;
+  } else {
+    r.post->source = buffer(shown);
+    r.post->hdr = &r.post->source;
+    r.post->shown = cv::Rect(0, 0, cam.width, buffer.rows);
+  }
+}
+
+// The center's velocity, over the part of the buffer its chain works on, made once.
+const cv::Mat& centerVelocity(FrameRun& r) {
+  PostRun& p = *r.post;
+  if (p.velocity) return *p.velocity;
+  const Camera& cam = r.cam();
+  ViewPost& v = p.state;
+  objectVelocity(v.velocity, r.out->center.gbuffer, cam, previousCamera(r, cam), objectMotions(r.scene, r.meshes, r.out->pose));
+  p.velocity = &v.velocity;
+  if (r.s.cut) return v.velocity;
+  p.velocityPart = v.velocity.colRange(cam.overscanPx, cam.overscanPx + cam.width);
+  p.velocity = &p.velocityPart;
+  return p.velocityPart;
 }
 
 void blurMotion(FrameRun& r, PassDecision&) {
-  const Camera& cam = r.cam();
-  Camera prev = cam;
-  prev.pose = cameraPoseAt(r.scene, r.meshes, r.out.pose.timeS - 1.0 / r.scene.frames.fps);
-  objectVelocity(r.out.velocity, r.out.center.gbuffer, cam, prev, objectMotions(r.scene, r.meshes, r.out.pose));
-  const cv::Mat shownVelocity = r.out.velocity.colRange(cam.overscanPx, cam.overscanPx + cam.width);
-  motionBlur(r.out.postScratch.blurred, r.shown, shownVelocity, r.s.post.motion);
-  r.hdr = &r.out.postScratch.blurred;
+  PostRun& p = *r.post;
+  motionBlur(p.state.scratch.blurred, *p.hdr, centerVelocity(r), r.s.post.motion);
+  p.hdr = &p.state.scratch.blurred;
 }
 
 void addFrameBloom(FrameRun& r, PassDecision& d) {
   exposeForDisplay(r);
-  PostScratch& m = r.out.postScratch;
-  r.out.post.bloomHadSource = addBloom(m.exposed, m.bloom, r.s.post.bloomSettings);
-  if (!r.out.post.bloomHadSource) d = skip("no pixel above the threshold this frame");
+  ViewPost& v = r.post->state;
+  v.result.bloomHadSource = addBloom(v.scratch.exposed, v.scratch.bloom, r.s.post.bloomSettings);
+  if (!v.result.bloomHadSource) d = skip("no pixel above the threshold this frame");
 }
 
 void toneMapDisplay(FrameRun& r, PassDecision&) {
   exposeForDisplay(r);
-  toneMapToSrgb(r.out.postScratch.exposed, r.s.post.curve);
-  r.display = &r.out.postScratch.exposed;
+  toneMapToSrgb(r.post->state.scratch.exposed, r.s.post.curve);
+  r.post->display = &r.post->state.scratch.exposed;
 }
 
-void gradeDisplay(FrameRun& r, PassDecision&) { applyLut(r.out.postScratch.exposed, r.s.post.lut); }
+void gradeDisplay(FrameRun& r, PassDecision&) { applyLut(r.post->state.scratch.exposed, r.s.post.lut); }
 
 void antialiasDisplay(FrameRun& r, PassDecision&) {
-  PostScratch& m = r.out.postScratch;
-  r.out.post.mlaaPixels = mlaa(m.antialiased, m.exposed, m.mlaa, r.s.post.mlaaSettings);
-  r.display = &m.antialiased;
+  ViewPost& v = r.post->state;
+  v.result.mlaaPixels = mlaa(v.scratch.antialiased, *r.post->display, v.scratch.mlaa, r.s.post.mlaaSettings);
+  r.post->display = &v.scratch.antialiased;
 }
 
 void renderTrueEyes(FrameRun& r, PassDecision&) {
-  RenderedFrame& out = r.out;
+  RenderedFrame& out = *r.out;
   out.leftCamera = eyeCamera(r.cam(), -0.5);
   out.rightCamera = eyeCamera(r.cam(), 0.5);
   if (!out.left) out.left.emplace();
   if (!out.right) out.right.emplace();
   renderView(*out.left, r.scene, out.pose.items, out.leftCamera, r.view);
   renderView(*out.right, r.scene, out.pose.items, out.rightCamera, r.view);
+}
+
+// The post passes from `from` on, on p's image (the frame's own image comes back afterwards).
+void walkPost(FrameRun& r, PostRun& p, Pass from, PassPlan& plan);
+
+// Each true eye through the chain from its HDR buffer, with its own velocity (its G-buffer seen
+// by its camera now and one frame earlier) and the frame's exposure.
+void postTrueEyes(FrameRun& r, PassDecision&) {
+  RenderedFrame& out = *r.out;
+  const bool blur = out.passes.runs(Pass::MotionBlur);
+  const std::vector<ObjectMotion> motions = blur ? objectMotions(r.scene, r.meshes, out.pose) : std::vector<ObjectMotion>{};
+  for (int e = 0; e < 2; ++e) {
+    const RenderedView& eye = e ? *out.right : *out.left;
+    const Camera& cam = e ? out.rightCamera : out.leftCamera;
+    ViewPost& v = e ? out.rightPost : out.leftPost;
+    PostRun p{v, &eye.buffer};
+    p.shown = cv::Rect(0, 0, eye.buffer.cols, eye.buffer.rows);
+    if (blur) {
+      objectVelocity(v.velocity, eye.gbuffer, cam, previousCamera(r, cam), motions);
+      p.velocity = &v.velocity;
+    }
+    PassPlan plan = planPasses(r.scene, r.s);
+    walkPost(r, p, Pass::MotionBlur, plan);
+  }
 }
 
 struct FramePass {
@@ -257,7 +320,7 @@ constexpr FramePass kPasses[] = {
      addFrameBloom},
     {Pass::ToneMap, "tone map",
      [](const PassFacts& f, const PassPlan&) {
-       return runsIf(postChainOn(f.s.post), "the display image", "the display image, written by the caller (no post effect on)");
+       return runs(postChainOn(f.s.post) ? "the display image" : "the display image (no post effect on)");
      },
      toneMapDisplay},
     {Pass::ColorGrade, "color grade",
@@ -269,6 +332,11 @@ constexpr FramePass kPasses[] = {
      antialiasDisplay},
     {Pass::TrueEyes, "true eyes", [](const PassFacts& f, const PassPlan&) { return runsIf(f.s.truth, "--truth", "no --truth"); },
      renderTrueEyes},
+    {Pass::TrueEyesPost, "true eyes' post",
+     [](const PassFacts& f, const PassPlan&) {
+       return runsIf(f.s.truth, "each eye's own chain, the center's exposure", "no --truth");
+     },
+     postTrueEyes},
 };
 
 constexpr bool listsEveryPassInOrder() {
@@ -292,61 +360,154 @@ PassPlan planPasses(const Scene& scene, const FrameSettings& s) {
 
 namespace {
 
-// Passes [from, to] of the table on r.out, as out.passes lets them run (planned and reset by
-// the caller), each timed; then the display image: 8 bits of the post chain's last image (the
-// tone map's part of the work), none when no post effect ran (the caller tone maps the
-// buffer itself).
-void walkPasses(FrameRun& r, Pass from, Pass to) {
-  cv::Mat display = std::move(r.out.post.display);  // keeps its pages
-  r.out.post = PostResult{};
-  PassPlan& plan = r.out.passes;
+// A chain's result starts empty; its display image keeps its pages from frame to frame.
+void startPost(ViewPost& v) {
+  cv::Mat display = std::move(v.result.display);
+  v.result = PostResult{};
+  v.result.display = std::move(display);
+}
+
+// The display image of r.post's chain: 8 bits of the shown part of its last image (the tone
+// map's part of the work).
+void finishDisplay(FrameRun& r, PassPlan& plan) {
+  PostRun& p = *r.post;
+  const auto t = Clock::now();
+  (*p.display)(p.shown).convertTo(p.state.result.display, CV_8UC3, 255.0);  // rounds to nearest, saturates
+  plan[Pass::ToneMap].ms += msSince(t);
+}
+
+// The center's chain image at the frame's cut, into out.cut (timed in out.cutMs).
+void captureCut(FrameRun& r) {
+  const auto t = Clock::now();
+  PostRun& p = *r.post;
+  PostImage& c = *r.capture;
+  c.velocity.release();
+  if (*r.s.cut == PostCut::AfterBloom) {
+    exposeForDisplay(r);  // bloom may have had nothing to add
+    p.state.scratch.exposed.copyTo(c.copy);  // the tone map works in place
+    c.pixels = c.copy;
+  } else if (p.display) {
+    c.pixels = *p.display;
+  } else {
+    c.pixels = *p.hdr;
+    if (*r.s.cut == PostCut::Hdr && r.motionBlurRuns) c.velocity = centerVelocity(r);
+  }
+  c.handOverMs = msSince(t);
+}
+
+// Passes [from, to] of the table, as `plan` lets them run, each timed into `plan`, with the
+// chain's image captured at the cut on the way (into r.capture); then, when the range reaches
+// MLAA, the display image of r.post's chain.
+void walkPasses(FrameRun& r, PassPlan& plan, Pass from, Pass to) {
+  const Pass cutPass = r.capture && r.s.cut ? firstPassAfter(*r.s.cut) : Pass::Count;
+  r.motionBlurRuns = plan.runs(Pass::MotionBlur);
   for (std::size_t i = std::size_t(from); i <= std::size_t(to); ++i) {
     const FramePass& p = kPasses[i];
+    if (p.id == cutPass) captureCut(r);
     PassDecision& d = plan[p.id];
     if (!d.runs) continue;
     const auto t = Clock::now();
     p.run(r, d);
     d.ms = d.runs ? d.ms + msSince(t) : 0;
   }
-  if (!r.display) return;
-  const auto t = Clock::now();
-  r.display->convertTo(display, CV_8UC3, 255.0);  // rounds to nearest, saturates
-  r.out.post.display = std::move(display);
-  plan[Pass::ToneMap].ms += msSince(t);
+  if (to >= Pass::Mlaa && r.post->display) finishDisplay(r, plan);
+}
+
+void walkPost(FrameRun& r, PostRun& p, Pass from, PassPlan& plan) {
+  PostRun* outer = r.post;
+  PostImage* capture = r.capture;
+  const bool blur = r.motionBlurRuns;
+  r.post = &p;
+  r.capture = nullptr;
+  startPost(p.state);
+  walkPasses(r, plan, from, Pass::Mlaa);
+  r.post = outer;
+  r.capture = capture;
+  r.motionBlurRuns = blur;
 }
 
 }  // namespace
 
+Pass firstPassAfter(PostCut c) {
+  switch (c) {
+    case PostCut::Hdr: return Pass::MotionBlur;
+    case PostCut::AfterMotionBlur: return Pass::Bloom;
+    case PostCut::AfterBloom: return Pass::ToneMap;
+    case PostCut::BeforeMlaa: return Pass::Mlaa;
+    case PostCut::Display: return Pass::TrueEyes;
+  }
+  return Pass::TrueEyes;
+}
+
 void runFramePasses(RenderedFrame& out, const Scene& scene, const SceneMeshes& meshes, const FrameSettings& settings,
                     AdaptationState& adaptation, const SceneLighting* lighting) {
-  FrameRun r{out, scene, meshes, settings, adaptation, lighting};
+  PostRun center{out.post};
+  FrameRun r{&out, scene, meshes, settings, &adaptation, lighting, &center, &out.exposure, settings.cut ? &out.cut : nullptr};
+  if (!settings.cut) out.cut = PostImage{};
   // What every view of the frame shares; the shadow passes add their maps to it.
   out.shadowing = baseShadowing(settings, lighting, out.pose.items);
   r.view = frameViewSettings(settings, adaptation, r.exposure);
   r.view.shadowing = out.shadowing.lightmap ? &out.shadowing : nullptr;
   out.passes = planPasses(scene, settings);
-  walkPasses(r, Pass(0), Pass(kPassCount - 1));
+  startPost(out.post);
+  walkPasses(r, out.passes, Pass(0), Pass(kPassCount - 1));
 }
 
 void runPostPasses(RenderedFrame& out, const Scene& scene, const SceneMeshes& meshes, const FrameSettings& settings,
                    AdaptationState& adaptation) {
-  FrameRun r{out, scene, meshes, settings, adaptation, nullptr};
+  PostRun center{out.post};
+  FrameRun r{&out, scene, meshes, settings, &adaptation, nullptr, &center, &out.exposure, settings.cut ? &out.cut : nullptr};
   r.view = frameViewSettings(settings, adaptation, r.exposure);
   out.passes = planPasses(scene, settings);
-  walkPasses(r, Pass::Exposure, Pass::Mlaa);
+  startPost(out.post);
+  walkPasses(r, out.passes, Pass::Exposure, Pass::Mlaa);
+}
+
+void runPostFrom(PostCut from, const PostImage& in, ViewPost& state, const FrameExposure& exposure, const Scene& scene,
+                 const FrameSettings& settings, PassPlan& times, PostImage* capture) {
+  if (in.pixels.type() != CV_32FC3 || in.pixels.empty())
+    throw std::invalid_argument(std::string("post chain from ") + postCutName(from) + ": the image must be CV_32FC3");
+  // The decisions from the scene and settings alone: an eye's bloom runs where the center's had no source.
+  times = planPasses(scene, settings);
+  PostRun p{state};
+  p.shown = cv::Rect(0, 0, in.pixels.cols, in.pixels.rows);
+  switch (from) {
+    case PostCut::Hdr:
+      if (times.runs(Pass::MotionBlur) && (in.velocity.type() != CV_32FC2 || in.velocity.size() != in.pixels.size()))
+        throw std::invalid_argument("post chain from hdr: motion blur runs and needs the image's velocity (CV_32FC2, its size)");
+      p.velocity = &in.velocity;
+      p.hdr = &in.pixels;
+      break;
+    case PostCut::AfterMotionBlur: p.hdr = &in.pixels; break;
+    case PostCut::AfterBloom:
+      p.hdr = &in.pixels;
+      in.pixels.copyTo(state.scratch.exposed);  // already exposed; the tone map works in place
+      p.exposed = true;
+      break;
+    case PostCut::BeforeMlaa:
+    case PostCut::Display:
+      p.exposed = true;
+      p.display = &in.pixels;
+      break;
+  }
+  static const SceneMeshes kNoMeshes{};  // the passes after the Exposure pass read no meshes
+  FrameRun r{nullptr, scene, kNoMeshes, settings, nullptr, nullptr, &p, &exposure, capture};
+  startPost(state);
+  walkPasses(r, times, firstPassAfter(from), Pass::Mlaa);
+}
+
+std::string explainPass(const char* name, const PassDecision& d) {
+  char line[320];
+  if (d.runs)
+    std::snprintf(line, sizeof line, "  run   %-18s %8.2f ms  %s\n", name, d.ms, d.why.c_str());
+  else
+    std::snprintf(line, sizeof line, "  skip  %-18s %11s  %s\n", name, "", d.why.c_str());
+  return line;
 }
 
 std::string explainPasses(const PassPlan& plan) {
   std::string out;
-  for (std::size_t i = 0; i < kPassCount; ++i) {
-    const PassDecision& d = plan.passes[i];
-    char line[256];
-    if (d.runs)
-      std::snprintf(line, sizeof line, "  run   %-18s %8.2f ms  %s\n", passName(Pass(i)), d.ms, d.why.c_str());
-    else
-      std::snprintf(line, sizeof line, "  skip  %-18s %11s  %s\n", passName(Pass(i)), "", d.why.c_str());
-    out += line;
-  }
+  for (std::size_t i = 0; i < kPassCount; ++i) out += explainPass(passName(Pass(i)), plan.passes[i]);
   return out;
 }
 

@@ -33,6 +33,7 @@ enum class Pass {  // in the order the frame runs them
   ColorGrade,
   Mlaa,
   TrueEyes,
+  TrueEyesPost,    // each true eye through the post chain, with the center's exposure
   Count
 };
 inline constexpr std::size_t kPassCount = std::size_t(Pass::Count);
@@ -73,8 +74,27 @@ void runFramePasses(RenderedFrame& out, const Scene& scene, const SceneMeshes& m
 void runPostPasses(RenderedFrame& out, const Scene& scene, const SceneMeshes& meshes, const FrameSettings& settings,
                    AdaptationState& adaptation);
 
+// Runs the post passes from `from` on `in`, an image at that cut (e.g. an eye that the stereo
+// stage made from a frame's cut, or a split-screen composite at hdr), with `exposure` (the
+// frame's), the motion in.velocity (at hdr) and `settings`, into `state` (state.result.display:
+// the 8-bit display image, in's size). With `capture`, the image at the cut settings.cut names
+// (after `from`) is handed over there. The decisions come from the scene and the settings;
+// `times` gets them with this image's time per pass. Throws std::invalid_argument for an image
+// that is not CV_32FC3, and at hdr without the velocity that motion blur needs.
+struct PostImage;
+struct ViewPost;
+struct FrameExposure;
+enum class PostCut;
+void runPostFrom(PostCut from, const PostImage& in, ViewPost& state, const FrameExposure& exposure, const Scene& scene,
+                 const FrameSettings& settings, PassPlan& times, PostImage* capture = nullptr);
+
+// The first pass the chain runs after a cut (MotionBlur for hdr ... TrueEyes for display).
+Pass firstPassAfter(PostCut c);
+
 // One line per pass: "  run  shadow mask            1.23 ms  2 cascades of dynamic casters" or
 // "  skip bloom                            bloom off (--bloom)".
 std::string explainPasses(const PassPlan& plan);
+// The line of one pass (the same format), e.g. for a stage a caller inserts among them.
+std::string explainPass(const char* name, const PassDecision& d);
 
 }  // namespace s3d

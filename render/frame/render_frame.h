@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "render/frame/passes.h"
+#include "render/frame/post_cut.h"
 #include "render/frame/render_view.h"
 #include "render/hdr/exposure.h"
 #include "render/post/post_chain.h"
@@ -38,6 +39,10 @@ struct FrameSettings {
   bool lightmaps = false;      // baked static lighting (needs SceneLighting from prepareSceneLighting)
   LightmapSettings lightmap;
   PostSettings post;           // the display image's post chain
+  // Hand the center's post chain image over at this cut (RenderedFrame::cut). The center's chain
+  // then runs on the whole overscanned buffer, so that the image at the cut has the margins a
+  // reprojection needs; the display image is still the output width.
+  std::optional<PostCut> cut;
 };
 
 // What a clip's frames share: the lightmap (baked or read from the cache) and the proxies.
@@ -86,9 +91,9 @@ struct RenderedFrame {
   Cascades cascades;                   // dynamic casters (when the pass ran)
   ShadowMap proxyMap;                  // static proxies around the camera (when the pass ran)
   FrameShadowing shadowing;            // what every view of the frame shares
-  cv::Mat velocity;                    // CV_32FC2 center view motion (with motion blur)
-  PostResult post;                     // post.display: the display image (empty without post)
-  PostScratch postScratch;             // the post chain's working memory, kept from frame to frame
+  ViewPost post;                        // the center's post chain: post.result.display is the display image
+  ViewPost leftPost, rightPost;         // the true eyes' post chains (with truth), the center's exposure
+  PostImage cut;                        // with settings.cut: the center's chain image at the cut
 };
 
 // The camera of the true eye at offset k (-0.5 left, +0.5 right) for a center camera: same

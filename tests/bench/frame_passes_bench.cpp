@@ -183,7 +183,7 @@ void BM_PostChain(benchmark::State& state) {
   for (auto _ : state) once();
   for (const Pass p : {Pass::Exposure, Pass::MotionBlur, Pass::Bloom, Pass::ToneMap, Pass::ColorGrade, Pass::Mlaa})
     state.counters[std::string(passName(p)) + " ms"] = f.passes[p].ms;
-  state.counters["bloomRan"] = f.post.bloomHadSource;
+  state.counters["bloomRan"] = f.post.result.bloomHadSource;
 }
 
 void BM_SplitScreen(benchmark::State& state) {

@@ -46,7 +46,8 @@ TEST_F(Render, WritesCenterDisplayAndTrueEyesPerFrame) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(filesBelow(dir_ / "out"),
             (std::vector<std::string>{"center.0000.exr", "center.0001.exr", "display.0000.png", "display.0001.png",
-                                      "left.0000.exr", "left.0001.exr", "right.0000.exr", "right.0001.exr"}));
+                                      "left.0000.exr", "left.0000.png", "left.0001.exr", "left.0001.png",
+                                      "right.0000.exr", "right.0000.png", "right.0001.exr", "right.0001.png"}));
   const Image center = readImage((dir_ / "out" / "center.0001.exr").string(), 1);
   EXPECT_EQ(center.channels, (std::vector<std::string>{"R", "G", "B", "A", "Z", "id"}));
   EXPECT_EQ(center.pixels.cols, 96 + 2 * 4);
@@ -89,7 +90,7 @@ TEST_F(Render, OutputDoesNotDependOnTheThreadCount) {
     ASSERT_EQ(r.exitCode, 0) << r.err;
   }
   const std::vector<std::string> files = filesBelow(dir_ / "1");
-  ASSERT_EQ(files.size(), 12u);
+  ASSERT_EQ(files.size(), 20u);  // center, display, true eyes (EXR and finished PNG), synthesized eyes (EXR and PNG)
   EXPECT_EQ(filesBelow(dir_ / "2"), files);
   for (const std::string& f : files) EXPECT_EQ(bytesOf(dir_ / "1" / f), bytesOf(dir_ / "2" / f)) << f;
 }

@@ -36,7 +36,7 @@ Rendered render(const Scene& scene, const FrameSettings& s) {
   AdaptationState a;
   RenderedFrame f;
   for (int frame : {1, 2}) renderFrame(f, scene, meshes, frame, s, a, &lighting);
-  return {f.center.buffer.clone(), f.post.display.clone(), f.center.shadowing.mask.clone()};
+  return {f.center.buffer.clone(), f.post.result.display.clone(), f.center.shadowing.mask.clone()};
 }
 
 bool same(const cv::Mat& a, const cv::Mat& b) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "render/frame/render_frame.h"
+#include "render/hdr/tonemap.h"
 #include "small_clip.h"
 
 namespace s3d {
@@ -96,8 +97,8 @@ TEST(Passes, ARenderedFrameTimesWhatRanAndExplainListsEveryPass) {
   EXPECT_TRUE(f.passes.runs(Pass::ShadowMask));
   EXPECT_GT(f.passes[Pass::Rasterize].ms, 0);
   EXPECT_GT(f.passes[Pass::ShadowCascades].ms, 0);
-  EXPECT_FALSE(f.post.display.empty());
-  EXPECT_EQ(f.post.display.cols, 96);
+  EXPECT_FALSE(f.post.result.display.empty());
+  EXPECT_EQ(f.post.result.display.cols, 96);
   const std::string text = explainPasses(f.passes);
   for (std::size_t i = 0; i < kPassCount; ++i) EXPECT_NE(text.find(passName(Pass(i))), std::string::npos) << passName(Pass(i));
   EXPECT_NE(text.find("skip  true eyes"), std::string::npos) << text;
@@ -108,7 +109,7 @@ TEST(Passes, APassWithNothingToDoAtRunTimeIsSkippedWithTheReason) {
   const Scene s = clip(std::string(kGround) + "," + kBox + "," + kCar);
   const SceneMeshes meshes = buildMeshes(s);
   FrameSettings settings = everything();
-  settings.post = {};  // no post effect: the caller tone maps the buffer
+  settings.post = {};  // no post effect: the chain only tone maps
   AdaptationState a;
   RenderedFrame f;
   renderFrame(f, s, meshes, 1, settings, a, nullptr);  // no scene lighting prepared
@@ -118,8 +119,27 @@ TEST(Passes, APassWithNothingToDoAtRunTimeIsSkippedWithTheReason) {
   EXPECT_FALSE(f.passes.runs(Pass::ProxyShadowMap));
   EXPECT_EQ(f.passes[Pass::ProxyShadowMap].ms, 0.0);
   EXPECT_TRUE(f.passes.runs(Pass::ShadowMask));  // the dynamic casters need no scene lighting
-  EXPECT_FALSE(f.passes.runs(Pass::ToneMap));
-  EXPECT_TRUE(f.post.display.empty());
+  EXPECT_TRUE(f.passes.runs(Pass::ToneMap));
+  EXPECT_FALSE(f.post.result.display.empty());
+}
+
+TEST(Passes, WithoutPostEffectsTheDisplayIsThePlainToneMapOfTheShownBuffer) {
+  const Scene s = clip(std::string(kGround) + "," + kBox + "," + kCar);
+  const SceneMeshes meshes = buildMeshes(s);
+  FrameSettings settings = everything();
+  settings.post = {};
+  settings.overscanPx = 8;
+  AdaptationState a;
+  RenderedFrame f;
+  renderFrame(f, s, meshes, 1, settings, a, nullptr);
+  const cv::Mat shown = f.center.buffer.colRange(8, 8 + f.pose.camera.width);
+  const cv::Mat plain = toDisplaySrgb8(shown, f.exposure.bufferExposure);
+  ASSERT_EQ(f.post.result.display.size(), plain.size());
+  cv::Mat diff;
+  cv::absdiff(f.post.result.display, plain, diff);
+  double worst = 0;
+  cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+  EXPECT_LE(worst, 1) << "the chain's tone map (a table for the sRGB transfer) is within one 8-bit step of the plain one";
 }
 
 }  // namespace
