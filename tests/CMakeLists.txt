@@ -50,10 +50,13 @@ target_compile_definitions(s3d_render_bench PRIVATE S3D_SOURCE_DIR="${PROJECT_SO
 add_executable(s3d_probe_bench bench/probe_bench.cpp)  # probe lookup modes: time and error
 target_link_libraries(s3d_probe_bench PRIVATE s3d_render benchmark::benchmark)
 target_compile_definitions(s3d_probe_bench PRIVATE S3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The frame's passes, shadow mask figures, split screen, post chain (build/tests/s3d_frame_bench).
-add_executable(s3d_frame_bench bench/frame_passes_bench.cpp)
-target_link_libraries(s3d_frame_bench PRIVATE s3d_render s3d_stereo benchmark::benchmark opencv_imgproc)
-target_compile_definitions(s3d_frame_bench PRIVATE S3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The frame's passes, shadow mask figures, split screen, post chain with the stereo stage
+# (build/tests/s3d_frame_bench; the stage joins render and stereo in cli/pipeline).
+if(TARGET s3d_cli)
+  add_executable(s3d_frame_bench bench/frame_passes_bench.cpp)
+  target_link_libraries(s3d_frame_bench PRIVATE s3d_cli s3d_render s3d_stereo benchmark::benchmark opencv_imgproc)
+  target_compile_definitions(s3d_frame_bench PRIVATE S3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 if(TARGET s3d_cli)  # whole-command throughput: links the command line in-process
   add_executable(s3d_batch_bench bench/batch_bench.cpp)
   target_link_libraries(s3d_batch_bench PRIVATE s3d_cli benchmark::benchmark)

@@ -10,6 +10,7 @@
 // frame, starting at the first frame rendered. Shadows (cascades, mask, proxies, lightmaps)
 // are on and run where the scene has what they need; post effects are opt-in; --explain
 // prints each frame's passes with why they ran or not and their times.
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -66,24 +67,58 @@ void printExplain(int frame, const RenderedFrame& rf, const StereoStage* stage, 
   }
 }
 
-// A clip with viewports: the split-screen composite per frame (display only; the stereo
-// outputs are for single-camera clips).
+// A clip with viewports: the split-screen composite per frame, through the clip's post chain,
+// as DIR/display.####.png; with --truth each eye of every viewport's rig (8 views for 4 players)
+// composited and finished as DIR/left.####.png and DIR/right.####.png; with --stereo every
+// viewport reprojected with its own rig at --stereo-at and the finished eyes as
+// DIR/synth/left.####.png and DIR/synth/right.####.png.
 int runSplitScreen(const RenderOptions& o, const Scene& scene, const SceneMeshes& meshes, const FrameSettings& settings,
                    const SceneLighting& lighting, const std::vector<int>& frames) {
+  const std::filesystem::path dir(o.outputDir);
   AdaptationState adaptation;
+  FrameSettings eyeSettings = settings;  // the true eyes hand nothing over
+  eyeSettings.cut.reset();
   SplitFrame sf;
+  std::array<SplitFrame, 2> eyes;
+  StereoStage stage;
   for (int frame : frames) {
     renderSplitFrame(sf, scene, meshes, frame, settings, adaptation, &lighting, o.viewports);
-    writeSplitDisplay(o.outputDir, sf.buffer, sf.exposure.bufferExposure, frame);
-    if (!o.quiet)
-      std::printf("frame %d: %zu viewports %.1f ms (shared work %.1f ms, done once)\n", frame, sf.views.size(),
-                  sf.sharedMs + sf.viewportsMs, sf.sharedMs);
-    if (o.explain)
+    writeDisplayFrame(dir, "display", sf.post.result.display, frame);
+    double eyesMs = 0;
+    if (o.frame.truth)
+      for (int e = 0; e < 2; ++e) {
+        SplitFrame& eye = eyes[std::size_t(e)];
+        renderSplitFrame(eye, scene, meshes, frame, eyeSettings, adaptation, &lighting, o.viewports,
+                         SplitEye{e ? 0.5 : -0.5, &sf.exposure});
+        writeDisplayFrame(dir, e ? "right" : "left", eye.post.result.display, frame);
+        eyesMs += eye.sharedMs + eye.viewportsMs + eye.postMs;
+      }
+    if (o.stereo) {
+      runStereoStage(stage, sf, scene, settings);
+      writeFinishedEyes(dir / "synth", stage, frame);
+    }
+    if (!o.quiet) {
+      std::printf("frame %d: %zu viewports %.1f ms (shared work %.1f ms, done once), post %.1f ms", frame, sf.views.size(),
+                  sf.sharedMs + sf.viewportsMs, sf.sharedMs, sf.postMs);
+      if (o.stereo) std::printf(", stereo at %s %.1f ms", postCutName(o.stereoAt), stage.reprojectMs + stage.postMs);
+      if (o.frame.truth) std::printf(", true eyes (%zu views) %.1f ms", 2 * sf.views.size(), eyesMs);
+      std::printf("\n");
+    }
+    if (o.explain) {
       for (std::size_t v = 0; v < sf.views.size(); ++v) {
         const ViewTimes& t = sf.views[v].times;
         std::printf("  viewport %zu: raster %.2f ms, shadows %.2f ms (%.1f%% of pixels re-evaluated), shade %.2f ms\n", v,
                     t.rasterMs, t.shadowMs, 100.0 * sf.views[v].shadowing.stats.reevaluatedShare(), t.shadeMs);
       }
+      std::printf("  composite post chain:\n");
+      std::string text;
+      for (Pass p = Pass::MotionBlur; p <= Pass::Mlaa; p = Pass(int(p) + 1)) {
+        if (o.stereo && p == firstPassAfter(o.stereoAt)) text += explainStereoStage(stage, o.stereoAt);
+        text += explainPass(passName(p), sf.postTimes[p]);
+      }
+      if (o.stereo && o.stereoAt == PostCut::Display) text += explainStereoStage(stage, o.stereoAt);
+      std::printf("%s", text.c_str());
+    }
     std::fflush(stdout);
   }
   return 0;
@@ -107,10 +142,7 @@ int runRender(const RenderOptions& o) {
   const std::unique_ptr<RenderSetup> setup = prepareRender(scene, meshes, base, setupOptions);
   const FrameSettings& settings = setup->settings;
   const SceneLighting& lighting = setup->lighting;
-  if (!scene.viewports.empty() || o.viewports > 1) {
-    if (o.stereo || o.frame.truth) throw OptionError("--stereo and --truth need a single-camera clip; " + o.clip + " is split screen");
-    return runSplitScreen(o, scene, meshes, settings, lighting, frames);
-  }
+  if (!scene.viewports.empty() || o.viewports > 1) return runSplitScreen(o, scene, meshes, settings, lighting, frames);
 
   AdaptationState adaptation;
   RenderedFrame rf;

@@ -10,7 +10,6 @@
 
 #include "io/image_io.h"
 #include "io/sequence.h"
-#include "render/hdr/tonemap.h"
 
 namespace s3d::cli {
 namespace {
@@ -118,8 +117,8 @@ void writeFinishedEyes(const std::filesystem::path& dir, const StereoStage& st, 
   writeDisplay(framePath(dir, "right", frame, "png"), st.post[1].result.display, frame);
 }
 
-void writeSplitDisplay(const std::filesystem::path& dir, const cv::Mat& buffer, double bufferExposure, int frame) {
-  writeDisplay(framePath(dir, "display", frame, "png"), toDisplaySrgb8(buffer, bufferExposure), frame);
+void writeDisplayFrame(const std::filesystem::path& dir, const char* name, const cv::Mat& srgb8, int frame) {
+  writeDisplay(framePath(dir, name, frame, "png"), srgb8, frame);
 }
 
 double writeSynthesizedEyes(const std::filesystem::path& dir, const RenderedFrame& f, const cv::Mat& centerRadiance,

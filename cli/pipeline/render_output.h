@@ -33,8 +33,8 @@ cv::Mat writeRenderedFrame(const std::filesystem::path& dir, const RenderedFrame
 // Writes the stereo stage's finished eyes as DIR/left.####.png and DIR/right.####.png.
 void writeFinishedEyes(const std::filesystem::path& dir, const StereoStage& st, int frame);
 
-// Writes a split-screen frame's composite as DIR/display.####.png (tone-mapped sRGB).
-void writeSplitDisplay(const std::filesystem::path& dir, const cv::Mat& buffer, double bufferExposure, int frame);
+// Writes a display image (8-bit sRGB, a post chain's result) as DIR/NAME.####.png.
+void writeDisplayFrame(const std::filesystem::path& dir, const char* name, const cv::Mat& srgb8, int frame);
 
 // Synthesizes both eyes from f's center view as center.####.exr stores it (centerRadiance, from
 // writeRenderedFrame, as half) and its depth, with stereoRigOf (into `eyes`, reused across

@@ -15,40 +15,77 @@ constexpr EyeView kEyes[2] = {{"left", -0.5}, {"right", 0.5}};
 
 }  // namespace
 
-void runStereoStage(StereoStage& st, const RenderedFrame& f, const Scene& scene, const FrameSettings& settings) {
-  if (!settings.cut || f.cut.pixels.empty()) throw std::invalid_argument("stereo stage: the frame was rendered without a cut");
-  const PostCut cut = *settings.cut;
-  const Camera& cam = f.pose.camera;
+void runStereoStage(StereoStage& st, const PostImage& cut, std::span<const StereoCell> cells, cv::Size eyeSize,
+                    const FrameExposure& exposure, const Scene& scene, const FrameSettings& settings) {
+  if (!settings.cut || cut.pixels.empty()) throw std::invalid_argument("stereo stage: the frame was rendered without a cut");
   auto t = Clock::now();
-  const bool velocity = !f.cut.velocity.empty();
-  const cv::Mat* source = &f.cut.pixels;
+  const bool velocity = !cut.velocity.empty();
+  const cv::Mat* source = &cut.pixels;
   if (velocity) {
-    const cv::Mat planes[2] = {f.cut.pixels, f.cut.velocity};
+    const cv::Mat planes[2] = {cut.pixels, cut.velocity};
     cv::merge(planes, 2, st.source);
     source = &st.source;
   }
-  reproject(st.reprojected, *source, f.center.gbuffer.depth, DepthEncoding{}, stereoRigOf(cam, scene.stereo), kEyes,
-            cam.width, ReprojectSettings{});
+  // One cell filling the eyes without velocity (a single camera at any cut but hdr): the
+  // reprojection's output is the eye, no copy.
+  const bool direct = cells.size() == 1 && cells[0].target == cv::Rect({0, 0}, eyeSize) && !velocity;
   for (int e = 0; e < 2; ++e) {
     PostImage& img = st.images[std::size_t(e)];
-    const cv::Mat& eye = st.reprojected[std::size_t(e)].color;
+    if (direct) continue;
+    if (st.reprojected.size() == 2 && img.pixels.data == st.reprojected[std::size_t(e)].color.data)
+      img.pixels.release();  // it was the reprojection's output (a direct stage before): not a composite to write into
+    // Where no cell is (a three-viewport screen's fourth quadrant: black, and what the chain
+    // before the cut spread into it) the eyes show the cut image as it is, at the screen plane.
+    const bool sameSize = cut.pixels.size() == eyeSize;
+    img.pixels.create(eyeSize, CV_32FC3);
+    if (sameSize) cut.pixels.copyTo(img.pixels);
+    else img.pixels.setTo(cv::Scalar::all(0));
     if (velocity) {
-      img.pixels.create(eye.size(), CV_32FC3);
-      img.velocity.create(eye.size(), CV_32FC2);
-      cv::Mat outs[2] = {img.pixels, img.velocity};
-      const int fromTo[] = {0, 0, 1, 1, 2, 2, 3, 3, 4, 4};
-      cv::mixChannels(&eye, 1, outs, 2, fromTo, 5);
+      img.velocity.create(eyeSize, CV_32FC2);
+      if (sameSize) cut.velocity.copyTo(img.velocity);
+      else img.velocity.setTo(cv::Scalar::all(0));
     } else {
-      img.pixels = eye;
       img.velocity.release();
     }
   }
-  st.reprojectMs = f.cut.handOverMs + msSince(t);
+  for (const StereoCell& c : cells) {
+    reproject(st.reprojected, (*source)(c.source), c.depth, DepthEncoding{}, c.rig, kEyes, c.target.width,
+              ReprojectSettings{});
+    for (int e = 0; e < 2; ++e) {
+      PostImage& img = st.images[std::size_t(e)];
+      const cv::Mat& eye = st.reprojected[std::size_t(e)].color;
+      if (direct) {
+        img.pixels = eye;
+        img.velocity.release();
+      } else if (velocity) {
+        cv::Mat outs[2] = {img.pixels(c.target), img.velocity(c.target)};
+        const int fromTo[] = {0, 0, 1, 1, 2, 2, 3, 3, 4, 4};
+        cv::mixChannels(&eye, 1, outs, 2, fromTo, 5);
+      } else {
+        eye.copyTo(img.pixels(c.target));
+      }
+    }
+  }
+  st.reprojectMs = cut.handOverMs + msSince(t);
 
   t = Clock::now();
   for (std::size_t e = 0; e < 2; ++e)
-    runPostFrom(cut, st.images[e], st.post[e], f.exposure, scene, settings, st.times[e]);
+    runPostFrom(*settings.cut, st.images[e], st.post[e], exposure, scene, settings, st.times[e]);
   st.postMs = msSince(t);
+}
+
+void runStereoStage(StereoStage& st, const RenderedFrame& f, const Scene& scene, const FrameSettings& settings) {
+  const Camera& cam = f.pose.camera;
+  const StereoCell cell{cv::Rect(0, 0, f.cut.pixels.cols, f.cut.pixels.rows), cv::Rect(0, 0, cam.width, cam.height),
+                        f.center.gbuffer.depth, stereoRigOf(cam, scene.stereo)};
+  runStereoStage(st, f.cut, {&cell, 1}, cv::Size(cam.width, cam.height), f.exposure, scene, settings);
+}
+
+void runStereoStage(StereoStage& st, const SplitFrame& f, const Scene& scene, const FrameSettings& settings) {
+  std::vector<StereoCell> cells;
+  for (std::size_t v = 0; v < f.views.size(); ++v)
+    cells.push_back({f.cells[v], f.cells[v], f.views[v].gbuffer.depth, stereoRigOf(f.cameras[v], scene.stereo)});
+  runStereoStage(st, f.cut, cells, f.buffer.size(), f.exposure, scene, settings);
 }
 
 std::string explainStereoStage(const StereoStage& st, PostCut cut) {

@@ -8,17 +8,29 @@
 // section 8.
 
 #include <array>
+#include <span>
 #include <vector>
 
 #include "render/frame/render_frame.h"
+#include "render/frame/split_screen.h"
 #include "render/scene/scene.h"
 #include "stereo/reproject.h"
 
 namespace s3d::cli {
 
+// One camera's part of the image at the cut: the whole overscanned center, or a split
+// screen's viewport (its cell, no overscan). Reprojected with its own depth and rig into
+// `target` of each eye.
+struct StereoCell {
+  cv::Rect source;  // in the cut image
+  cv::Rect target;  // in each eye (same height; the width the source has without its margins)
+  cv::Mat depth;    // CV_32F planar z of source's size
+  StereoRig rig;
+};
+
 // Working memory and results of the stage, kept from frame to frame.
 struct StereoStage {
-  std::vector<EyeResult> reprojected;  // the cut image per eye (with the velocity at hdr)
+  std::vector<EyeResult> reprojected;  // a cell's cut image per eye (with the velocity at hdr)
   std::array<PostImage, 2> images;     // each eye at the cut, split from `reprojected`
   std::array<ViewPost, 2> post;        // each eye's chain: post[e].result.display is the finished eye
   std::array<PassPlan, 2> times;       // each eye's post passes
@@ -31,6 +43,15 @@ struct StereoStage {
 // eyes' post passes read settings (the frame's) and write st.post. Throws std::invalid_argument
 // for a frame rendered without a cut.
 void runStereoStage(StereoStage& st, const RenderedFrame& f, const Scene& scene, const FrameSettings& settings);
+
+// The same for a split-screen frame (rendered with settings.cut): each viewport reprojected with
+// its own camera, depth and rig, composited per eye, and each eye's composite through the rest of
+// the chain.
+void runStereoStage(StereoStage& st, const SplitFrame& f, const Scene& scene, const FrameSettings& settings);
+
+// The stage on any cut image: cells tile the eyes (eyeSize), each reprojected from its source.
+void runStereoStage(StereoStage& st, const PostImage& cut, std::span<const StereoCell> cells, cv::Size eyeSize,
+                    const FrameExposure& exposure, const Scene& scene, const FrameSettings& settings);
 
 // The stage's lines for --explain: the reprojection at its cut, then the eyes' post passes
 // summed over both eyes.

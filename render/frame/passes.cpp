@@ -53,20 +53,6 @@ PassDecision runsIf(bool on, std::string whyOn, std::string whyOff) { return on 
 // The post chain runs (and makes the display image) when any of its effects is on.
 bool postChainOn(const PostSettings& p) { return p.motionBlur || p.bloom || p.grade || p.mlaa; }
 
-// Per-object motion for the motion blur: where a world point of the object now was one frame earlier.
-std::vector<ObjectMotion> objectMotions(const Scene& scene, const SceneMeshes& meshes, const FrameScene& pose) {
-  std::vector<ObjectMotion> m(pose.items.size() + 1);
-  const double prevT = pose.timeS - 1.0 / scene.frames.fps;
-  for (std::size_t i = 0; i < pose.items.size(); ++i) {
-    const DrawItem& it = pose.items[i];
-    if (!it.dynamic || it.objectId >= m.size()) continue;
-    const cv::Matx44d prev = instanceToWorld(scene, meshes, i, prevT);
-    m[it.objectId].moving = true;
-    m[it.objectId].nowToPrev = prev * it.modelToWorld.inv();
-  }
-  return m;
-}
-
 // One image's way through the post chain: the center's, a true eye's or a synthesized eye's.
 struct PostRun {
   ViewPost& state;
@@ -410,6 +396,7 @@ void walkPasses(FrameRun& r, PassPlan& plan, Pass from, Pass to) {
     p.run(r, d);
     d.ms = d.runs ? d.ms + msSince(t) : 0;
   }
+  if (r.capture && to == Pass::Mlaa && cutPass == Pass::TrueEyes) captureCut(r);  // a post chain alone, cut at display
   if (to >= Pass::Mlaa && r.post->display) finishDisplay(r, plan);
 }
 

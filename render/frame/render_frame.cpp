@@ -82,6 +82,19 @@ SceneLighting prepareSceneLighting(const Scene& scene, const SceneMeshes& meshes
   return out;
 }
 
+std::vector<ObjectMotion> objectMotions(const Scene& scene, const SceneMeshes& meshes, const FrameScene& pose) {
+  std::vector<ObjectMotion> m(pose.items.size() + 1);
+  const double prevT = pose.timeS - 1.0 / scene.frames.fps;
+  for (std::size_t i = 0; i < pose.items.size(); ++i) {
+    const DrawItem& it = pose.items[i];
+    if (!it.dynamic || it.objectId >= m.size()) continue;
+    const cv::Matx44d prev = instanceToWorld(scene, meshes, i, prevT);
+    m[it.objectId].moving = true;
+    m[it.objectId].nowToPrev = prev * it.modelToWorld.inv();
+  }
+  return m;
+}
+
 double preExposureKeyFor(HdrFormat format) { return format == HdrFormat::Xbox7e3 ? 1.0 : 0.18; }
 
 Camera eyeCamera(const Camera& center, double eyeK) {

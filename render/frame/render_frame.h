@@ -63,6 +63,10 @@ ViewSettings frameViewSettings(const FrameSettings& s, const AdaptationState& ad
 FrameShadowing baseShadowing(const FrameSettings& s, const SceneLighting* lighting, const std::vector<DrawItem>& items);
 std::vector<DrawItem> dynamicItems(const std::vector<DrawItem>& items);
 
+// Per-object motion for the motion blur (by object id): where a world point of each dynamic
+// object of `pose` now was one frame earlier.
+std::vector<ObjectMotion> objectMotions(const Scene& scene, const SceneMeshes& meshes, const FrameScene& pose);
+
 // Adds what the clip's `effects` key asks for to `s`: its shadow distance, and the post
 // effects it turns on (bloom with its threshold and intensity, the grade's look LUT, MLAA,
 // motion blur). Effects already on in `s` stay on.

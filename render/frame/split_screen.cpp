@@ -24,7 +24,7 @@ std::vector<cv::Rect> viewportCells(int count, int width, int height) {
 
 void renderSplitFrame(SplitFrame& out, const Scene& scene, const SceneMeshes& meshes, int frame,
                       const FrameSettings& settings, AdaptationState& adaptation, const SceneLighting* lighting,
-                      int count) {
+                      int count, SplitEye eye) {
   const int available = scene.viewports.empty() ? 1 : int(scene.viewports.size());
   if (count == 0) count = available;
   if (count < 1 || count > available)
@@ -42,6 +42,7 @@ void renderSplitFrame(SplitFrame& out, const Scene& scene, const SceneMeshes& me
     c.width = out.cells[std::size_t(v)].width;
     c.height = out.cells[std::size_t(v)].height;
     c.overscanPx = 0;
+    if (eye.k != 0) c = eyeCamera(c, eye.k);
     centroid += c.pose.position / double(count);
   }
   const PassPlan plan = planPasses(scene, settings);
@@ -62,7 +63,9 @@ void renderSplitFrame(SplitFrame& out, const Scene& scene, const SceneMeshes& me
   out.shadowing.assign(std::size_t(count), baseShadowing(settings, lighting, out.pose.items));
   ExposureSettings exposure;
   ViewSettings view = frameViewSettings(settings, adaptation, exposure);
+  if (eye.exposure) view.preExposure = eye.exposure->preExposure;
   out.buffer.create(height, width, CV_32FC3);
+  if (count == 3) out.buffer.setTo(cv::Scalar::all(0));  // the fourth quadrant stays black
   for (int v = 0; v < count; ++v) {
     FrameShadowing& sh = out.shadowing[std::size_t(v)];
     if (plan.runs(Pass::ShadowCascades)) {
@@ -75,9 +78,35 @@ void renderSplitFrame(SplitFrame& out, const Scene& scene, const SceneMeshes& me
     out.views[std::size_t(v)].buffer.copyTo(out.buffer(out.cells[std::size_t(v)]));
   }
   out.viewportsMs = msSince(t);
-  const LogLuminance m = averageLogLuminance(
-      out.buffer, bufferLogLuminanceSettings(view.preExposure, hdrFormatMaxLuminance(settings.format), exposure));
-  out.exposure = advanceExposure(adaptation, m.average, view.preExposure, 1.0 / scene.frames.fps, exposure);
+
+  t = Clock::now();
+  if (eye.exposure) {
+    out.exposure = *eye.exposure;
+  } else {
+    const LogLuminance m = averageLogLuminance(
+        out.buffer, bufferLogLuminanceSettings(view.preExposure, hdrFormatMaxLuminance(settings.format), exposure));
+    out.exposure = advanceExposure(adaptation, m.average, view.preExposure, 1.0 / scene.frames.fps, exposure);
+  }
+  if (plan.runs(Pass::MotionBlur)) {
+    out.velocity.create(height, width, CV_32FC2);
+    if (count == 3) out.velocity.setTo(cv::Scalar::all(0));
+    const std::vector<ObjectMotion> motions = objectMotions(scene, meshes, out.pose);
+    cv::Mat cellVelocity;
+    for (int v = 0; v < count; ++v) {
+      const Camera& cam = out.cameras[std::size_t(v)];
+      const double before = out.pose.timeS - 1.0 / scene.frames.fps;
+      Camera prev = cam;  // the same rig and eye, one frame earlier
+      prev.pose = scene.viewports.empty() ? cameraPoseAt(scene, meshes, before)
+                                          : cameraPoseAt(scene, meshes, scene.viewports[std::size_t(v)], before);
+      objectVelocity(cellVelocity, out.views[std::size_t(v)].gbuffer, cam, prev, motions);
+      cellVelocity.copyTo(out.velocity(out.cells[std::size_t(v)]));
+    }
+  } else {
+    out.velocity.release();
+  }
+  runPostFrom(PostCut::Hdr, PostImage{out.buffer, out.velocity}, out.post, out.exposure, scene, settings, out.postTimes,
+              settings.cut ? &out.cut : nullptr);
+  out.postMs = msSince(t);
 }
 
 }  // namespace s3d

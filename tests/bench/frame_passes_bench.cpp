@@ -2,7 +2,9 @@
 // proxy shadows, two cascades, the 1/16 shadow mask, bloom, grade, MLAA, motion blur), the time
 // of each pass, the shadow mask's share of re-evaluated pixels and its error against the
 // full-resolution mask, the cost of 4 split-screen viewports against 1 (clips/split4.json),
-// and the post chain at 1280x720 against the talk's 12.25 ms on the PS3's SPUs.
+// the post chain at 1280x720 against the talk's 12.25 ms on the PS3's SPUs, alone and with the
+// stereo stage at each cut, the finished eyes' PSNR per cut, and split4 in stereo by
+// reprojection against the traditional 8 views.
 // Run: build/tests/s3d_frame_bench   (built, not run by ctest); S3D_THREADS=1 for one worker
 #include <benchmark/benchmark.h>
 
@@ -16,6 +18,7 @@
 #include <opencv2/imgproc.hpp>
 #include <tbb/global_control.h>
 
+#include "cli/pipeline/stereo_stage.h"
 #include "render/frame/render_frame.h"
 #include "time_reporter.h"
 #include "render/frame/split_screen.h"
@@ -152,38 +155,71 @@ void BM_ProxyShadowMap256(benchmark::State& state) {
   state.counters["proxies"] = double(c.lighting.proxies.items.size());
 }
 
-// The talk's chain: average log luminance, tone map, MLAA, motion blur, bloom (+ our grade),
-// and the stereo conversion of the center view into both eyes.
+// The talk's chain: average log luminance, tone map, MLAA, motion blur, bloom (+ our grade);
+// Arg 0 alone, Arg 1 + c with the stereo stage at cut c (allPostCuts order: hdr ... display):
+// the center's chain with its hand-over, the reprojection and the eyes' rest of the chain.
 void BM_PostChain(benchmark::State& state) {
   const Clip& c = clip("track.json");
   AdaptationState a;
   RenderedFrame f;  // its own: the post passes write into it
   renderTrack(f, c, a);
-  const bool withStereo = state.range(0) == 1;
-  const Camera& cam = f.pose.camera;
-  StereoRig rig;
-  rig.focalPx = focalPx(cam);
-  rig.interaxial = cam.interaxial;
-  rig.convergence = cam.convergence;
-  const EyeView eyes[2] = {{"left", -0.5}, {"right", 0.5}};
-  std::vector<EyeResult> out;
-  cv::Mat rgba;
   // Frame 24 has no pixel above the clip's bloom threshold (the floodlights are behind the
   // camera): a lower threshold here so that the chain's bloom does its full work.
   FrameSettings settings = c.settings;
   settings.post.bloomSettings.threshold = 0.5f;
+  if (state.range(0) > 0) settings.cut = allPostCuts()[std::size_t(state.range(0) - 1)];
+  cli::StereoStage stage;
   auto once = [&] {
     runPostPasses(f, c.scene, c.meshes, settings, a);  // exposure (log luminance) to MLAA
-    if (withStereo) {
-      cv::cvtColor(f.center.buffer, rgba, cv::COLOR_RGB2RGBA);
-      reproject(out, rgba, f.center.gbuffer.depth, {}, rig, eyes, cam.width, {});
-    }
+    if (settings.cut) cli::runStereoStage(stage, f, c.scene, settings);
   };
   once();  // first touch of the pages
   for (auto _ : state) once();
   for (const Pass p : {Pass::Exposure, Pass::MotionBlur, Pass::Bloom, Pass::ToneMap, Pass::ColorGrade, Pass::Mlaa})
     state.counters[std::string(passName(p)) + " ms"] = f.passes[p].ms;
+  if (settings.cut) {
+    state.counters["stage reproject ms"] = stage.reprojectMs;
+    state.counters["stage eyes' post ms"] = stage.postMs;
+  }
   state.counters["bloomRan"] = f.post.result.bloomHadSource;
+}
+
+// Not timed: the finished synthesized eyes against the true finished eyes (each through its own
+// chain), PSNR over all pixels, per cut, on frame 24 of the track and frame 12 of split4.
+void BM_FinishedEyesPsnr(benchmark::State& state) {
+  const PostCut cut = allPostCuts()[std::size_t(state.range(0))];
+  const bool split = state.range(1) == 1;
+  const Clip& c = clip(split ? "split4.json" : "track.json");
+  FrameSettings settings = c.settings;
+  settings.cut = cut;
+  cli::StereoStage stage;
+  std::array<cv::Mat, 2> truth;
+  for (auto _ : state) {
+    AdaptationState a;
+    if (split) {
+      SplitFrame center;
+      std::array<SplitFrame, 2> eyes;
+      FrameSettings eyeSettings = c.settings;
+      renderSplitFrame(center, c.scene, c.meshes, 11, settings, a, &c.lighting);
+      renderSplitFrame(center, c.scene, c.meshes, 12, settings, a, &c.lighting);
+      for (int e = 0; e < 2; ++e) {
+        renderSplitFrame(eyes[std::size_t(e)], c.scene, c.meshes, 12, eyeSettings, a, &c.lighting, 0,
+                         SplitEye{e ? 0.5 : -0.5, &center.exposure});
+        truth[std::size_t(e)] = eyes[std::size_t(e)].post.result.display.clone();
+      }
+      cli::runStereoStage(stage, center, c.scene, settings);
+    } else {
+      settings.truth = true;
+      RenderedFrame f;
+      renderFrame(f, c.scene, c.meshes, kFrame - 1, settings, a, &c.lighting);
+      renderFrame(f, c.scene, c.meshes, kFrame, settings, a, &c.lighting);
+      truth = {f.leftPost.result.display.clone(), f.rightPost.result.display.clone()};
+      cli::runStereoStage(stage, f, c.scene, settings);
+    }
+  }
+  const double db = 0.5 * (cv::PSNR(stage.post[0].result.display, truth[0]) + cv::PSNR(stage.post[1].result.display, truth[1]));
+  state.counters["psnr dB"] = db;
+  g_figures[std::string(split ? "split4" : "track") + " finished eyes psnr dB, stereo at " + postCutName(cut)] = db;
 }
 
 void BM_SplitScreen(benchmark::State& state) {
@@ -196,12 +232,41 @@ void BM_SplitScreen(benchmark::State& state) {
   state.counters["sharedMs"] = f.sharedMs;
 }
 
+// Four players in stereo: Arg 0 the traditional way, 8 views (each eye of every viewport's rig,
+// each eye's composite through the post chain); Arg 1 the 4 center viewports, their post chain
+// and the stereo stage at display (the talk's).
+void BM_Split4Stereo(benchmark::State& state) {
+  const Clip& c = clip("split4.json");
+  FrameSettings settings = c.settings;
+  const bool reprojected = state.range(0) == 1;
+  if (reprojected) settings.cut = PostCut::Display;
+  AdaptationState a;
+  SplitFrame center;
+  std::array<SplitFrame, 2> eyes;
+  cli::StereoStage stage;
+  renderSplitFrame(center, c.scene, c.meshes, 11, settings, a, &c.lighting);
+  auto once = [&] {
+    if (reprojected) {
+      renderSplitFrame(center, c.scene, c.meshes, 12, settings, a, &c.lighting);
+      cli::runStereoStage(stage, center, c.scene, settings);
+    } else {
+      for (int e = 0; e < 2; ++e)
+        renderSplitFrame(eyes[std::size_t(e)], c.scene, c.meshes, 12, settings, a, &c.lighting, 0,
+                         SplitEye{e ? 0.5 : -0.5, &center.exposure});
+    }
+  };
+  once();
+  for (auto _ : state) once();
+}
+
 BENCHMARK(BM_TrackFrameAllFeatures)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_TrackFrameNoShadowsNoPost)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadowMask)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ProxyShadowMap256)->Unit(benchmark::kMicrosecond)->UseRealTime();
-BENCHMARK(BM_PostChain)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PostChain)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FinishedEyesPsnr)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SplitScreen)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Split4Stereo)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 
 }  // namespace
@@ -220,10 +285,20 @@ int main(int argc, char** argv) {
   if (all > 0) std::printf("whole frame, every feature, 1280x720: %.2f ms (without shadows and post: %.2f ms)\n", all, base);
   const double m16 = reporter.ms["BM_ShadowMask/0"], mFull = reporter.ms["BM_ShadowMask/1"];
   if (m16 > 0) std::printf("shadow mask: 1/16 %.2f ms vs full resolution %.2f ms (%.2fx)\n", m16, mFull, mFull / m16);
-  const double post = reporter.ms["BM_PostChain/0"], postStereo = reporter.ms["BM_PostChain/1"];
-  if (post > 0)
-    std::printf("post chain 1280x720: %.2f ms, with stereo conversion %.2f ms (talk: 12.25 ms on the PS3's SPUs)\n", post,
-                postStereo);
+  const double post = reporter.ms["BM_PostChain/0"];
+  if (post > 0) {
+    std::printf("post chain 1280x720: %.2f ms (talk: 12.25 ms with stereo, on the PS3's SPUs)\n", post);
+    for (PostCut cut : allPostCuts()) {
+      const double with = reporter.ms["BM_PostChain/" + std::to_string(int(cut) + 1)];
+      if (with > 0)
+        std::printf("  with the stereo stage at %-18s %7.2f ms: %.2fx the chain alone, stereo adds %.0f%%\n",
+                    postCutName(cut), with, with / post, 100 * (with - post) / post);
+    }
+  }
+  const double eight = reporter.ms["BM_Split4Stereo/0"], four = reporter.ms["BM_Split4Stereo/1"];
+  if (eight > 0)
+    std::printf("split4 in stereo: 4 center viewports + stereo at display %.2f ms vs 8 eye viewports %.2f ms (%.2f)\n",
+                four, eight, four / eight);
   const double v1 = reporter.ms["BM_SplitScreen/1"], v4 = reporter.ms["BM_SplitScreen/4"];
   if (v1 > 0) std::printf("split screen: 4 viewports %.2f ms vs 1 viewport %.2f ms (%.2fx)\n", v4, v1, v4 / v1);
   benchmark::Shutdown();

@@ -1,6 +1,7 @@
 // `s3d render --explain`, the shadow and post options, the lightmap cache and split screen,
 // end to end: a static clip runs no cascades, a clip with a car runs them, the lightmap is
 // baked once and then read from the cache, and bad inputs name the file and the problem.
+#include <cmath>
 #include <fstream>
 
 #include "cli_test_support.h"
@@ -75,18 +76,58 @@ TEST_F(RenderPasses, ABadLutFileNamesTheFileAndLine) {
   EXPECT_NE(r.err.find("expected 8 entries, got 1"), std::string::npos) << r.err;
 }
 
-TEST_F(RenderPasses, SplitScreenWritesOneCompositePerFrameAndRejectsTruth) {
-  const std::string vp = R"("viewports": [{"type": "chase", "target": "car", "distance": 5, "height": 2, "lookAhead": 8},
+// PSNR (dB) of two 8-bit images as readImage gives them (codes / 255).
+double psnr(const cv::Mat& a, const cv::Mat& b) {
+  const double mse = cv::norm(a, b, cv::NORM_L2SQR) / double(a.total() * a.channels());
+  return 10 * std::log10(1 / std::max(mse, 1e-12));
+}
+
+const char* kThreeViewports = R"("viewports": [{"type": "chase", "target": "car", "distance": 5, "height": 2, "lookAhead": 8},
                                           {"type": "fixed", "position": [0, -8, 3], "lookAt": [0, 5, 0]},
                                           {"type": "fixed", "position": [8, -8, 3], "lookAt": [0, 5, 0]}])";
-  const fs::path clip = writeClip(withCar(vp));
+
+TEST_F(RenderPasses, SplitScreenWritesOneCompositePerFrame) {
+  const fs::path clip = writeClip(withCar(kThreeViewports));
   RunResult r = runS3d("render " + q(clip) + " -o " + q(dir_ / "out") + flags());
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(filesBelow(dir_ / "out"), std::vector<std::string>{"display.0000.png"});
   EXPECT_NE(r.out.find("3 viewports"), std::string::npos) << r.out;
-  r = runS3d("render " + q(clip) + " -o " + q(dir_ / "t") + flags() + " --truth");
-  EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.err.find("split screen"), std::string::npos) << r.err;
+}
+
+TEST_F(RenderPasses, SplitScreenRunsTheClipsEffectsOnTheComposite) {
+  const fs::path plain = writeClip(withCar(kThreeViewports));
+  const fs::path graded =
+      writeClip(withCar(std::string(kThreeViewports) + R"(, "effects": {"grade": "warm", "mlaa": true})"), "graded.json");
+  ASSERT_EQ(runS3d("render " + q(plain) + " -o " + q(dir_ / "plain") + flags()).exitCode, 0);
+  const RunResult r = runS3d("render " + q(graded) + " -o " + q(dir_ / "graded") + flags() + " --explain");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("run   color grade"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("run   mlaa"), std::string::npos) << r.out;
+  const cv::Mat a = readImage((dir_ / "plain" / "display.0000.png").string(), 0).pixels;
+  const cv::Mat b = readImage((dir_ / "graded" / "display.0000.png").string(), 0).pixels;
+  EXPECT_LT(psnr(a, b), 35) << "the grade reached the split-screen display";
+}
+
+TEST_F(RenderPasses, SplitScreenInStereoReprojectsEachViewportWithItsOwnRig) {
+  const fs::path clip = writeClip(withCar(kThreeViewports));
+  for (const char* cut : {"hdr", "display"}) {
+    const fs::path out = dir_ / cut;
+    const RunResult r = runS3d("render " + q(clip) + " -o " + q(out) + " --width 192 --height 108 --lightmap-cache " +
+                               q(dir_ / "cache") + " --post --truth --stereo --stereo-at " + cut);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(filesBelow(out), (std::vector<std::string>{"display.0000.png", "left.0000.png", "right.0000.png",
+                                                         "synth/left.0000.png", "synth/right.0000.png"}));
+    EXPECT_NE(r.out.find("true eyes (6 views)"), std::string::npos) << r.out;
+    for (const char* eye : {"left", "right"}) {
+      const cv::Mat synth = readImage((out / "synth" / (std::string(eye) + ".0000.png")).string(), 0).pixels;
+      const cv::Mat truth = readImage((out / (std::string(eye) + ".0000.png")).string(), 0).pixels;
+      ASSERT_EQ(synth.size(), cv::Size(192, 108));
+      ASSERT_EQ(truth.size(), synth.size());
+      const double db = psnr(synth, truth);
+      EXPECT_GT(db, 33) << cut << " " << eye;
+      std::printf("split, %s, %s: %.2f dB\n", cut, eye, db);
+    }
+  }
 }
 
 TEST_F(RenderPasses, FiveViewportsInAClipAreAnErrorNamingTheKey) {
