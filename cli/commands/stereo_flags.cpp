@@ -120,6 +120,12 @@ void addStereoOptions(CLI::App& app, StereoOptions& o) {
   addEnumOption(app, "--filter", o.settings.filter,
                 {{"nearest", Filter::Nearest}, {"linear", Filter::Linear}, {"cubic", Filter::Cubic}},
                 "Resampling filter (default linear)");
+  addEnumOption(app, "--translucent", o.translucent,
+                {{"auto", TranslucentHandling::Auto}, {"flat", TranslucentHandling::Flat},
+                 {"layered", TranslucentHandling::Layered}},
+                "A translucent layer (translucent.R/G/B/A/Z, as s3d render writes it): layered reprojects it with its "
+                "own depth over the opaque surfaces, flat moves the blend with the opaque depth (the talk's); "
+                "default auto: layered where the file has the layer");
   app.add_option("--threads", o.threads, "Worker threads (default all cores)")
       ->check(CLI::Range(1, 4096));
   app.add_option("--band-rows", o.settings.bandRows, "Rows per parallel task (default 16)")

@@ -47,6 +47,9 @@ void writeDiagnostics(const ConvertedFrame& f, const std::string& dir) {
     writePng(path("clamps"), clampMaskImage(eye.flags), f.frame);
     writePng(path("window"), f.windowMasks.at(i), f.frame);
   }
+  if (f.translucent && !f.translucent->misplacementPx.empty())  // flat: where the blend sits at the wrong depth
+    writePng(diagnosticPath(dir, "translucent", f.sequence, f.frame, "png"), parallaxHeatMap(f.translucent->misplacementPx),
+             f.frame);
   writeJsonFile(diagnosticPath(dir, "stats", f.sequence, f.frame, "json"), frameStatsJson(f),
                 f.frame);
 }

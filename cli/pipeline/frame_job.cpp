@@ -94,8 +94,29 @@ void reprojectFrame(ConvertedFrame& f, const StereoOptions& opts, const Reprojec
     f.rig.rig.convergence = f.autoConvergence->value;
   const auto start = Clock::now();
   f.stats = {};
-  reproject(f.eyes, f.input.color, f.input.depth, f.rig.encoding, f.rig.rig, f.rig.eyes,
-            f.rig.outWidth, settings, settings.stats ? &f.stats : nullptr);
+  const TranslucentChannels layer = findTranslucentLayer(f.input.colorChannels, f.colorFile, f.frame);
+  const std::string where = f.colorFile + " (frame " + std::to_string(f.frame) + ")";
+  if (opts.translucent == TranslucentHandling::Layered && !layer.present())
+    throw OptionError("--translucent layered: " + where + " has no translucent layer (translucent.R, .G, .B, .A, .Z)");
+  const bool metric = f.rig.encoding.kind != DepthKind::Disparity;
+  if (layer.present() && !metric)
+    throw OptionError(where + ": a translucent layer needs metric depth (its translucent.Z), not disparity");
+  const bool layered = layer.present() && opts.translucent != TranslucentHandling::Flat;
+  ReprojectStats* stats = settings.stats ? &f.stats : nullptr;
+  if (layered)
+    reprojectLayered(f.eyes, f.layered, f.input.color, layer, f.input.depth, f.rig.encoding, f.rig.rig, f.rig.eyes,
+                     f.rig.outWidth, settings, stats);
+  else
+    reproject(f.eyes, f.input.color, f.input.depth, f.rig.encoding, f.rig.rig, f.rig.eyes, f.rig.outWidth, settings,
+              stats);
+  f.translucent.reset();
+  if (layer.present()) {
+    f.translucent.emplace();
+    f.translucent->layered = layered;
+    measureFlatMisplacement(*f.translucent, f.input.color, layer, f.input.depth, f.rig.rig,
+                            settings.diagnostics && !layered);
+    if (layered) f.translucent->meanMisplacementPx = f.translucent->maxMisplacementPx = 0;  // each layer at its own depth
+  }
   f.windowMasks.clear();
   if (settings.diagnostics)
     for (const EyeResult& eye : f.eyes) f.windowMasks.push_back(windowViolationMask(eye.parallaxPx));

@@ -53,6 +53,8 @@ struct ConvertedFrame {
   std::vector<cv::Mat> windowMasks; // per eye, CV_8U; only with settings.diagnostics
   ReprojectStats stats;             // only with settings.stats
   std::optional<AutoConvergenceUsed> autoConvergence;  // set by the serial read stage
+  std::optional<TranslucentReport> translucent;        // when the color file has a translucent layer
+  LayeredScratch layered;                              // the layered conversion's working memory
   FrameTimes times;
   // Output staging, reused from frame to frame when a pipeline recycles the ConvertedFrame:
   cv::Mat packed;   // both eyes in a one-file layout (packLayout)

@@ -47,6 +47,12 @@ void writeView(const std::filesystem::path& path, const cv::Mat& radiance, const
   cv::Mat id;
   view.gbuffer.objectId.convertTo(id, CV_32F);  // exact below 2^24 objects
   img.floatPlanes = {{"id", id}};
+  if (view.translucent.any) {  // the translucent layer: premultiplied RGBA and its own Z
+    cv::Mat planes[4];
+    cv::split(view.translucent.rgba, planes);
+    for (int c = 0; c < 4; ++c) img.floatPlanes.emplace_back(std::string("translucent.") + "RGBA"[c], planes[c]);
+    img.floatPlanes.emplace_back("translucent.Z", view.translucent.depth);
+  }
   img.attributes = rigAttributes(cam, scene, f, format);
   writeImage(path.string(), img, f.pose.frame, PixelType::Half);
 }

@@ -22,7 +22,9 @@ cv::Mat sceneRadianceRgba(const RenderedView& view, double preExposure);
 // Writes DIR/center.####.exr, DIR/display.####.png and, when rendered, the true eyes
 // DIR/left.####.exr and DIR/right.####.exr with their finished DIR/left.####.png and
 // DIR/right.####.png (each eye's own post chain; #### = the frame number). EXRs: half RGBA (scene-referred linear), float
-// Z (planar depth, +inf for sky) and float "id" (object id, 0 for sky); header attributes
+// Z (planar depth, +inf for sky) and float "id" (object id, 0 for sky); where the clip has
+// translucent surfaces, the layer "translucent" (float translucent.R, .G, .B, .A premultiplied,
+// scene units, and translucent.Z, +inf where none) — RGBA is the blend of both; header attributes
 // s3d:fovDeg, s3d:interaxial, s3d:convergence, s3d:zMin, s3d:dBackPx, s3d:dFrontPx (the clamps
 // that are on), s3d:near, s3d:far, s3d:overscanPx, s3d:eyeK, s3d:exposure, s3d:preExposure and
 // s3d:hdrFormat. Every file is written atomically; errors are IoError naming file and frame.

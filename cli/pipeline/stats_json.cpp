@@ -70,6 +70,11 @@ nlohmann::json frameStatsJson(const ConvertedFrame& f) {
     j["eyes"][i]["window_violation_px"] = cv::countNonZero(f.windowMasks[i]);
   if (f.rig.encoding.kind != DepthKind::Disparity) j["convergence"] = f.rig.rig.convergence;
   if (f.autoConvergence) j["auto_convergence"] = autoConvergenceJson(*f.autoConvergence);
+  if (f.translucent)
+    j["translucent"] = {{"handling", f.translucent->layered ? "layered" : "flat"},
+                        {"pixels", f.translucent->pixels},
+                        {"misplacement_px", {{"mean", f.translucent->meanMisplacementPx},
+                                             {"max", f.translucent->maxMisplacementPx}}}};
   j["wall_ms"] = {{"read", f.times.readMs}, {"convert", f.times.convertMs},
                   {"write", f.times.writeMs}};
   return j;

@@ -15,7 +15,9 @@
 
 #include "io/image_io.h"
 #include "io/video.h"
+#include "cli/pipeline/translucent_layers.h"
 #include "stereo/depth.h"
+#include "cli/pipeline/translucent_layers.h"
 #include "stereo/reproject.h"
 #include "stereo/rig.h"
 
@@ -84,6 +86,7 @@ struct StereoOptions {
   std::optional<double> invalidDepth;
 
   ReprojectSettings settings;  // fill, filter, bandRows (diagnostics/stats set by the command)
+  TranslucentHandling translucent = TranslucentHandling::Auto;  // a color file's translucent layer
   std::optional<int> threads;
 };
 

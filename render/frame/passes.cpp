@@ -26,7 +26,7 @@ struct PassFacts {
   const Scene& scene;
   const FrameSettings& s;
   std::vector<std::string> dynamicNames{};
-  std::size_t staticCasters = 0, staticInstances = 0;
+  std::size_t staticCasters = 0, staticInstances = 0, translucent = 0;
   bool sunOn = false;
   std::string nDynamic{};  // "2 dynamic instances"
 };
@@ -34,6 +34,10 @@ struct PassFacts {
 PassFacts passFacts(const Scene& scene, const FrameSettings& s) {
   PassFacts f{scene, s};
   for (const SceneInstance& inst : scene.instances) {
+    if (isTranslucent(scene, inst)) {
+      ++f.translucent;
+      continue;  // no shadow caster, not baked
+    }
     if (inst.dynamic) {
       f.dynamicNames.push_back(inst.name);
       continue;
@@ -138,6 +142,12 @@ PassDecision decideMotionBlur(const PassFacts& f, const PassPlan&) {
   return runs(f.nDynamic);
 }
 
+PassDecision decideTranslucent(const PassFacts& f, const PassPlan&) {
+  if (!f.translucent) return skip("no translucent instances");
+  return runs(std::to_string(f.translucent) + " translucent instance" + (f.translucent == 1 ? "" : "s") +
+              ", blended after the opaque pass, no depth written");
+}
+
 PassDecision always(const PassFacts&, const PassPlan&) { return runs("always"); }
 
 // --- Runs: on the frame's state, in table order. A run may amend its decision (to a skip when it
@@ -181,6 +191,10 @@ void probeLookupCenter(FrameRun& r, PassDecision&) {
 }
 
 void shadeCenter(FrameRun& r, PassDecision&) { shadeView(r.out->center, r.scene, r.cam(), r.view); }
+
+void translucentCenter(FrameRun& r, PassDecision&) {
+  translucentView(r.out->center, r.scene, r.out->pose.items, r.cam(), r.view);
+}
 
 void storeCenter(FrameRun& r, PassDecision&) { storeView(r.out->center, r.view); }
 
@@ -295,6 +309,7 @@ constexpr FramePass kPasses[] = {
     {Pass::ShadowMask, "shadow mask", decideMask, maskCenter},
     {Pass::ProbeLookup, "probe lookup", decideProbes, probeLookupCenter},
     {Pass::Shade, "shade", always, shadeCenter},
+    {Pass::Translucent, "translucent", decideTranslucent, translucentCenter},
     {Pass::Store, "store", always, storeCenter},
     {Pass::Exposure, "exposure", [](const PassFacts&, const PassPlan&) { return runs("always (adapts from frame to frame)"); },
      adaptExposure},

@@ -25,6 +25,7 @@ enum class Pass {  // in the order the frame runs them
   ShadowMask,      // deferred 1/16 mask
   ProbeLookup,     // irradiance volumes and the global probe
   Shade,           // with the static shadows' lookup
+  Translucent,     // translucent surfaces blended over the opaque ones, no depth written
   Store,
   Exposure,
   MotionBlur,

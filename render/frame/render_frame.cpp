@@ -43,7 +43,7 @@ FrameShadowing baseShadowing(const FrameSettings& s, const SceneLighting* lighti
 std::vector<DrawItem> dynamicItems(const std::vector<DrawItem>& items) {
   std::vector<DrawItem> out;
   for (const DrawItem& it : items)
-    if (it.dynamic) out.push_back(it);
+    if (it.dynamic && !it.translucent) out.push_back(it);
   return out;
 }
 

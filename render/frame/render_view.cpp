@@ -22,7 +22,10 @@ void rasterizeView(RenderedView& out, std::span<const DrawItem> items, const Cam
     throw std::invalid_argument("render: pre-exposure must be finite and > 0");
   out.times = {};
   const auto t = Clock::now();
-  rasterize(out.gbuffer, out.scratch, cam, items, settings.raster);
+  if (anyTranslucent(items))
+    rasterize(out.gbuffer, out.scratch, cam, opaqueItems(items), settings.raster);
+  else
+    rasterize(out.gbuffer, out.scratch, cam, items, settings.raster);
   out.times.rasterMs = msSince(t);
 }
 
@@ -56,6 +59,13 @@ void shadeView(RenderedView& out, const Scene& scene, const Camera& cam, const V
   out.times.shadeMs += msSince(t);
 }
 
+void translucentView(RenderedView& out, const Scene& scene, std::span<const DrawItem> items, const Camera& cam,
+                     const ViewSettings& settings) {
+  const auto t = Clock::now();
+  drawTranslucent(out.translucent, out.buffer, out.gbuffer.depth, scene, items, cam, settings.raster);
+  out.times.translucentMs = msSince(t);
+}
+
 void storeView(RenderedView& out, const ViewSettings& settings) {
   const auto t = Clock::now();
   if (settings.preExposure != 1) out.buffer *= settings.preExposure;
@@ -69,6 +79,7 @@ void renderView(RenderedView& out, const Scene& scene, std::span<const DrawItem>
   if (settings.shadowing && settings.shadowing->cascades) shadowMaskView(out, settings);
   if (settings.probes) probeLookupView(out, scene, cam, settings);
   shadeView(out, scene, cam, settings);
+  translucentView(out, scene, items, cam, settings);
   storeView(out, settings);
 }
 

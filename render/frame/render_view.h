@@ -7,6 +7,7 @@
 #include <span>
 
 #include "render/camera/camera.h"
+#include "render/frame/translucent_layer.h"
 #include "render/hdr/hdr_format.h"
 #include "render/probe/probe_lighting.h"
 #include "render/raster/gbuffer.h"
@@ -30,6 +31,7 @@ struct ViewTimes {
   double rasterMs = 0, shadeMs = 0, storeMs = 0;
   double probeMs = 0;  // probe lookup (within shadeMs)
   double shadowMs = 0;  // the shadow mask and the static shadows (view_shadowing.h)
+  double translucentMs = 0;  // the translucent surfaces, drawn and blended
 };
 
 struct RenderedView {
@@ -39,6 +41,7 @@ struct RenderedView {
   RasterScratch scratch;  // the rasterizer's working memory, kept from frame to frame
   ProbeLighting probeLighting;  // with probes: the planes the shading read
   ViewShadowing shadowing;  // with settings.shadowing: the mask and the sun visibility shaded with
+  TranslucentLayer translucent;  // the translucent surfaces blended into `buffer`, with their own depth
 };
 
 // Renders `items` as seen by `cam` into `out`, reusing out's planes when their size is
@@ -52,12 +55,15 @@ void renderView(RenderedView& out, const Scene& scene, std::span<const DrawItem>
 // for the center view). Each fills its part of out.times.
 // rasterizeView starts the view (its times restart) and throws as renderView does;
 // shadowMaskView needs settings.shadowing with cascades; probeLookupView needs settings.probes;
-// shadeView combines the shadows (with settings.shadowing) and shades; storeView pre-exposes
-// and stores through settings.format.
+// shadeView combines the shadows (with settings.shadowing) and shades; translucentView draws
+// the translucent items over it (translucent_layer.h; nothing when there are none); storeView
+// pre-exposes and stores through settings.format. rasterizeView draws the opaque items only.
 void rasterizeView(RenderedView& out, std::span<const DrawItem> items, const Camera& cam, const ViewSettings& settings);
 void shadowMaskView(RenderedView& out, const ViewSettings& settings);
 void probeLookupView(RenderedView& out, const Scene& scene, const Camera& cam, const ViewSettings& settings);
 void shadeView(RenderedView& out, const Scene& scene, const Camera& cam, const ViewSettings& settings);
+void translucentView(RenderedView& out, const Scene& scene, std::span<const DrawItem> items, const Camera& cam,
+                     const ViewSettings& settings);
 void storeView(RenderedView& out, const ViewSettings& settings);
 
 }  // namespace s3d

@@ -18,7 +18,7 @@ std::vector<DrawItem> staticDrawItems(const Scene& scene, const SceneMeshes& mes
   const FrameScene f = poseScene(scene, meshes, scene.frames.first);
   std::vector<DrawItem> items;
   for (const DrawItem& d : f.items)
-    if (!d.dynamic) items.push_back(d);
+    if (!d.dynamic && !d.translucent) items.push_back(d);  // probes see through translucent surfaces
   return items;
 }
 

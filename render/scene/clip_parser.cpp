@@ -12,7 +12,8 @@
 //   sun:      { direction (toward the sun), color, intensity: >= 0 }
 //   sky:      { zenith, horizon, intensity: >= 0 }
 //   stereo?:  { interaxial: >= 0, convergence: > 0, zMin? (0), dBackPx? (0), dFrontPx? (0) }  (0 = off)
-//   materials: [ { name, albedo, emissive? ([0,0,0]), specular? (0), shininess? (32), reflective? (0) } ]
+//   materials: [ { name, albedo, emissive? ([0,0,0]), specular? (0), shininess? (32), reflective? (0),
+//                  opacity? (1; below 1 translucent) } ]
 //     albedo: [r, g, b]                                                         (solid)
 //           | { kind: "solid", color }
 //           | { kind: "checker", colors: [a, b], period }
@@ -145,7 +146,7 @@ ProceduralTexture parseTexture(const JsonNode& n) {
 }
 
 Material parseMaterial(const JsonNode& n) {
-  expectObject(n, keysOf({"name", "albedo", "emissive", "specular", "shininess", "reflective"}));
+  expectObject(n, keysOf({"name", "albedo", "emissive", "specular", "shininess", "reflective", "opacity"}));
   Material m;
   m.name = nonEmptyString(child(n, "name"));
   m.albedo = parseTexture(child(n, "albedo"));
@@ -153,6 +154,7 @@ Material parseMaterial(const JsonNode& n) {
   if (const auto s = optionalChild(n, "specular")) m.specular = float(numberIn(*s, 0, 1));
   m.shininess = float(optionalPositive(n, "shininess", m.shininess));
   if (const auto r = optionalChild(n, "reflective")) m.reflective = float(numberIn(*r, 0, 1));
+  if (const auto o = optionalChild(n, "opacity")) m.opacity = float(numberIn(*o, 0, 1));
   return m;
 }
 

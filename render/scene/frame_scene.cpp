@@ -119,6 +119,7 @@ FrameScene poseScene(const Scene& scene, const SceneMeshes& meshes, int frame) {
     item.objectId = std::uint32_t(i + 1);
     item.materialId = std::uint32_t(scene.instances[i].materialIndex);
     item.dynamic = scene.instances[i].dynamic;
+    item.translucent = isTranslucent(scene, scene.instances[i]);
     out.items.push_back(item);
   }
   return out;

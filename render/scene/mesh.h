@@ -30,6 +30,7 @@ struct DrawItem {
   std::uint32_t objectId = 0;       // written to the G-buffer's id channel; 0 is reserved for sky
   std::uint32_t materialId = 0;     // index into the scene's materials
   bool dynamic = false;             // moves during the clip (cars): matters for shadows and probes
+  bool translucent = false;         // its material's opacity is below 1 (isTranslucent)
 };
 
 }  // namespace s3d

@@ -47,6 +47,8 @@ struct Material {
   float specular = 0;           // [0, 1]: weight of a Blinn-Phong highlight (view dependent)
   float shininess = 32;         // > 0: Blinn-Phong exponent of that highlight
   float reflective = 0;         // [0, 1]: weight of a mirror reflection of the environment
+  float opacity = 1;            // [0, 1]: below 1 translucent, blended over the opaque surfaces behind
+                                // after the opaque pass, writing no depth (nor casting shadows)
 };
 
 // ---- Splines (evaluated by render/scene/spline.h) ----
@@ -144,6 +146,11 @@ struct SceneInstance {
   bool animated = false;
   FollowSpline follow;            // valid when animated
 };
+
+struct Scene;
+// A translucent instance (its material's opacity below 1): not drawn with the opaque surfaces,
+// no shadow caster, not seen by light probes or the lightmap bake.
+bool isTranslucent(const Scene& scene, const SceneInstance& inst);
 
 // ---- Camera ----
 

@@ -144,7 +144,7 @@ StaticScene staticScene(const Scene& scene, const SceneMeshes& meshes) {
   double groundZ = kInf;
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const SceneInstance& inst = scene.instances[i];
-    if (inst.dynamic) continue;
+    if (inst.dynamic || isTranslucent(scene, inst)) continue;
     const Mesh& mesh = meshes.meshes[meshes.instanceMesh[i]];
     const cv::Matx44d m = instanceToWorld(scene, meshes, i, 0.0);
     st.world.push_back(toWorld(mesh, m, int(i) + 1));
@@ -310,7 +310,7 @@ std::uint64_t lightmapKey(const Scene& scene, const SceneMeshes& meshes, const L
   fnvValue(h, scene.sun.intensity);
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const SceneInstance& inst = scene.instances[i];
-    if (inst.dynamic) continue;
+    if (inst.dynamic || isTranslucent(scene, inst)) continue;
     fnvValue(h, i);
     const ProceduralTexture& t = scene.materials[inst.materialIndex].albedo;
     fnvValue(h, t.colorA);

@@ -18,7 +18,7 @@ ShadowProxies buildShadowProxies(const Scene& scene, const SceneMeshes& meshes) 
   std::vector<std::pair<std::size_t, cv::Matx44d>> placed;  // mesh index, model to world
   for (std::size_t i = 0; i < scene.instances.size(); ++i) {
     const SceneInstance& inst = scene.instances[i];
-    if (inst.dynamic) continue;
+    if (inst.dynamic || isTranslucent(scene, inst)) continue;
     const Primitive& p = inst.primitive;
     if (std::holds_alternative<PlanePrim>(p) || std::holds_alternative<RibbonPrim>(p)) continue;
     const cv::Matx44d world = instanceToWorld(scene, meshes, i, 0.0);
