@@ -4,6 +4,7 @@
 // Exit codes: 0 every frame done, 1 an error stopped the run (main prints it), 2 some frames
 // failed under --keep-going (each reported) and the others are done.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -20,6 +21,7 @@
 #include "cli/pipeline/diagnostics_output.h"
 #include "cli/pipeline/frame_input.h"
 #include "cli/pipeline/frame_job.h"
+#include "cli/pipeline/overlay_stage.h"
 #include "cli/pipeline/pipeline.h"
 #include "cli/pipeline/progress.h"
 #include "cli/pipeline/resume.h"
@@ -35,6 +37,7 @@ namespace {
 struct ConvertOptions {
   StereoOptions stereo;
   TemporalOptions temporal;
+  OverlayOptions overlay;
   std::string output;  // pattern: %V / %v, # / %04d; or a video file
   std::optional<Layout> layout;
   std::optional<PixelType> pixelType;
@@ -82,6 +85,27 @@ void addTemporalOptions(CLI::App& app, TemporalOptions& t) {
                  "disparity) is a cut: the smoothing restarts (default: never)")
       ->check(CLI::PositiveNumber)
       ->needs(ac);
+}
+
+void addOverlayOptions(CLI::App& app, OverlayOptions& ov) {
+  auto* file = app.add_option(
+      "--overlay", ov.path,
+      "RGBA image composited over each eye after stereo (a HUD, subtitles, a logo), or a "
+      "pattern (# / %04d) read per frame; the output eye's size. 8/16-bit files (PNG) are sRGB "
+      "with straight alpha, EXR linear premultiplied; composited in the space the output "
+      "stores (linear light for EXR and float files, sRGB for 8/16-bit files and video)");
+  app.add_option_function<std::string>(
+         "--overlay-parallax", [&ov](const std::string& t) { ov.parallaxPx = parseOverlayParallax(t); },
+         "The overlay's parallax, px: right-eye x minus left-eye x, positive behind the screen, "
+         "negative in front, 0 on it (default); each eye shifts by half, fractions by linear "
+         "interpolation. auto: --overlay-margin in front of the nearest content under the overlay")
+      ->check(parsedCheck([](const std::string& t) { parseOverlayParallax(t); }, "PX|auto"))
+      ->needs(file);
+  app.add_option("--overlay-margin", ov.marginPx,
+                 "With --overlay-parallax auto: how far in front of the nearest content under the "
+                 "overlay, px (default 2)")
+      ->check(numberCheck([](double v) { return std::isfinite(v) && v >= 0; }, "a finite number >= 0"))
+      ->needs(file);
 }
 
 // What a run writes: image files in a layout, or one video.
@@ -167,19 +191,22 @@ RunSummary startSummary(const ConvertOptions& o, size_t selected, size_t toConve
   return summary;
 }
 
-// read (and the temporal step, serial in frame order) -> reproject and pack -> write the
+// read (and the temporal step and the overlay file, serial in frame order) -> reproject,
+// overlay and pack -> write the
 // layout or the video picture, and the diagnostics. The stages refer to everything passed.
 PipelineStages convertStages(const ConvertOptions& o, const ReprojectSettings& settings, Layout layout,
-                             FrameInput& input, TemporalState& temporal,
+                             FrameInput& input, TemporalState& temporal, const OverlayRun& overlay,
                              std::optional<VideoOutput>& video) {
   PipelineStages stages;
-  stages.read = [&o, &input, &temporal](int frame, ConvertedFrame& f) {
+  stages.read = [&o, &input, &temporal, &overlay](int frame, ConvertedFrame& f) {
     if (!input.read(frame, f)) return false;
     applyTemporal(f, temporal, o.temporal, o.stereo);
+    takeOverlay(overlay, f);
     return true;
   };
-  stages.convert = [&o, &settings, layout, videoOut = video.has_value()](ConvertedFrame& f) {
+  stages.convert = [&o, &settings, layout, &overlay, videoOut = video.has_value()](ConvertedFrame& f) {
     reprojectFrame(f, o.stereo, settings);
+    compositeOverlayOnEyes(f, overlay, o.stereo.flat);  // on the eyes, before any packing
     packLayout(f, layout);
     if (videoOut) prepareVideoPicture(f, layout);
   };
@@ -253,6 +280,10 @@ int runConvert(ConvertOptions& o) {
   const OutputSet outputs{out.layout, o.output, out.eyes, o.diagnosticsDir, plan.sequence};
   const std::vector<int> toConvert = framesToConvert(o, outputs, out.video, selected, plan);
   RunSummary summary = startSummary(o, selected.size(), toConvert.size());
+  const Transfer compose =
+      o.overlay.any() ? storedTransfer(o.pixelType, out.layout, o.output, out.video) : Transfer::Linear;
+  const OverlayRun overlay =
+      startOverlay(o.overlay, plan, compose, toConvert.empty() ? 0 : toConvert.front());
 
   const bool chatty = plan.sequence && !o.quiet;
   Progress progress(progressModeFor(stderr, !chatty), toConvert.size(), o.progressEvery);
@@ -261,7 +292,7 @@ int runConvert(ConvertOptions& o) {
     video.emplace(o.output, o.codec, o.fps.value_or(plan.video && input.videoFps() > 0 ? input.videoFps() : 24));
   TemporalState temporal;  // fresh for this run (a chunk is a run)
   nlohmann::json frameStats = nlohmann::json::array();
-  summary.pipeline = runPipeline(toConvert, convertStages(o, settings, out.layout, input, temporal, video),
+  summary.pipeline = runPipeline(toConvert, convertStages(o, settings, out.layout, input, temporal, overlay, video),
                                  pipelineOptions(o, summary, plan, selected),
                                  recordFrame(o, summary, progress, frameStats));
   progress.finish();
@@ -279,6 +310,7 @@ Command addConvertCommand(CLI::App& root) {
       "(--keep-going)");
   addStereoOptions(*app, o->stereo);
   addTemporalOptions(*app, o->temporal);
+  addOverlayOptions(*app, o->overlay);
   app->add_option("-o,--output", o->output,
                   "Output file or pattern (%V / %v view, # / %04d frame), or a video file "
                   "(.mp4, .mkv, .avi, .mov, ...)")

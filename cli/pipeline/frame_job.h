@@ -53,6 +53,11 @@ struct ConvertedFrame {
   std::vector<cv::Mat> windowMasks; // per eye, CV_8U; only with settings.diagnostics
   ReprojectStats stats;             // only with settings.stats
   std::optional<AutoConvergenceUsed> autoConvergence;  // set by the serial read stage
+  // --overlay (overlay_stage.h): premultiplied RGBA composited over the eyes (empty: none),
+  // its file for messages, and the parallax it was composited at.
+  cv::Mat overlay;
+  std::string overlayFile;
+  std::optional<double> overlayParallaxPx;
   FrameTimes times;
   // Output staging, reused from frame to frame when a pipeline recycles the ConvertedFrame:
   cv::Mat packed;   // both eyes in a one-file layout (packLayout)

@@ -70,6 +70,7 @@ nlohmann::json frameStatsJson(const ConvertedFrame& f) {
     j["eyes"][i]["window_violation_px"] = cv::countNonZero(f.windowMasks[i]);
   if (f.rig.encoding.kind != DepthKind::Disparity) j["convergence"] = f.rig.rig.convergence;
   if (f.autoConvergence) j["auto_convergence"] = autoConvergenceJson(*f.autoConvergence);
+  if (f.overlayParallaxPx) j["overlay_parallax_px"] = *f.overlayParallaxPx;
   j["wall_ms"] = {{"read", f.times.readMs}, {"convert", f.times.convertMs},
                   {"write", f.times.writeMs}};
   return j;

@@ -24,7 +24,7 @@ nlohmann::json autoConvergenceJson(const AutoConvergenceUsed& a);
 // The record of one frame: frame, size {width, height}, source_size, everything of
 // reprojectStatsJson, each eye's window_violation_px (when diagnostics were computed),
 // convergence (the z_c used; metric kinds), auto_convergence (with --auto-convergence),
-// wall_ms {read, convert, write}.
+// overlay_parallax_px (the parallax --overlay was composited at), wall_ms {read, convert, write}.
 nlohmann::json frameStatsJson(const ConvertedFrame& f);
 
 // Writes `json` (indented) to `path` atomically. Throws IoError naming file and frame.
