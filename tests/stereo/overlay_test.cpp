@@ -4,12 +4,13 @@
 #include "stereo/overlay.h"
 
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
+
+#include "test_frames.h"
 
 namespace s3d {
 namespace {
@@ -35,13 +36,6 @@ cv::Mat columnOverlay(int rows, int cols, int x0, cv::Vec3f rgb) {
   cv::Mat m(rows, cols, CV_32FC4, cv::Scalar::all(0));
   for (int y = 0; y < rows; ++y) m.at<cv::Vec4f>(y, x0) = {rgb[0], rgb[1], rgb[2], 1};
   return m;
-}
-
-bool sameBits(const cv::Mat& a, const cv::Mat& b) {
-  if (a.size() != b.size() || a.type() != b.type()) return false;
-  for (int y = 0; y < a.rows; ++y)
-    if (std::memcmp(a.ptr(y), b.ptr(y), a.cols * a.elemSize()) != 0) return false;
-  return true;
 }
 
 // Each eye's column where the overlay shows, for a parallax: x0 - PX/2 left, x0 + PX/2 right.
@@ -109,7 +103,7 @@ TEST(Overlay, ContentFromBeyondTheEdgeIsTransparent) {
   EXPECT_FLOAT_EQ(at(eye, 0, 7, 0), 0.75f);
   eye = before.clone();
   compositeOverlay(eye, ov, 1e12);  // entirely beyond the eye
-  EXPECT_TRUE(sameBits(eye, before));
+  EXPECT_TRUE(test::bitIdentical(eye, before));
 }
 
 // Where the shifted overlay is zero the eye keeps its bits, whatever they are (NaN, -0, AOVs),
@@ -125,7 +119,7 @@ TEST(Overlay, TransparentOverlayLeavesTheEyeBitIdentical) {
     for (const OverlayTarget& target : {OverlayTarget{}, transfer}) {
       cv::Mat eye = before.clone();
       compositeOverlay(eye, clear, shift, target);
-      EXPECT_TRUE(sameBits(eye, before)) << "shift " << shift;
+      EXPECT_TRUE(test::bitIdentical(eye, before)) << "shift " << shift;
     }
 }
 
@@ -201,8 +195,8 @@ TEST(Overlay, SameBitsForAnyThreadCount) {
     compositeOverlay(one, ov, -2.3, {.alphaChannel = 3});
   }
   compositeOverlay(two, ov, -2.3, {.alphaChannel = 3});
-  EXPECT_TRUE(sameBits(one, two));
-  EXPECT_FALSE(sameBits(one, before));
+  EXPECT_TRUE(test::bitIdentical(one, two));
+  EXPECT_FALSE(test::bitIdentical(one, before));
 }
 
 TEST(Overlay, RejectsMismatchedInputs) {
@@ -216,33 +210,26 @@ TEST(Overlay, RejectsMismatchedInputs) {
   EXPECT_THROW(compositeOverlay(grey, cv::Mat(4, 8, CV_32FC4), 0), std::invalid_argument);
 }
 
-StereoRig testRig() {
-  StereoRig rig;
-  rig.focalPx = 100;
-  rig.interaxial = 0.1;
-  rig.convergence = 4;
-  return rig;
-}
-
 // The nearest content under the overlay's covered pixels, in the source columns under them
 // (overlay column x over source column x + margin); pixels outside the overlay's coverage,
 // and invalid depths, do not count.
 TEST(Overlay, NearestParallaxUnderTheCoveredPixels) {
   const int margin = 2;
+  const StereoRig rig{.focalPx = 100, .interaxial = 0.1, .convergence = 4};
   cv::Mat depth(6, 20 + 2 * margin, CV_32F, cv::Scalar(10));
   depth.at<float>(1, 3 + margin) = 2;     // under the overlay: d = 100 * 0.1 * (1/4 - 1/2) = -2.5
   depth.at<float>(4, 15 + margin) = 1;    // nearer, but not covered
   depth.at<float>(1, 4 + margin) = kNaN;  // covered, invalid
   cv::Mat ov(6, 20, CV_32FC4, cv::Scalar::all(0));
   for (int x = 2; x < 8; ++x) ov.at<cv::Vec4f>(1, x)[3] = 0.1f;
-  const auto d = nearestParallaxUnder(ov, depth, {}, testRig(), margin);
+  const auto d = nearestParallaxUnder(ov, depth, {}, rig, margin);
   ASSERT_TRUE(d.has_value());
-  EXPECT_NEAR(*d, parallaxPx(testRig(), 2), 1e-5);
+  EXPECT_NEAR(*d, parallaxPx(rig, 2), 1e-5);
   EXPECT_NEAR(*d, -2.5f, 1e-5);
 
   const cv::Mat clear(6, 20, CV_32FC4, cv::Scalar::all(0));
-  EXPECT_FALSE(nearestParallaxUnder(clear, depth, {}, testRig(), margin).has_value());
-  EXPECT_THROW(nearestParallaxUnder(ov, depth, {}, testRig(), 0), std::invalid_argument);
+  EXPECT_FALSE(nearestParallaxUnder(clear, depth, {}, rig, margin).has_value());
+  EXPECT_THROW(nearestParallaxUnder(ov, depth, {}, rig, 0), std::invalid_argument);
 }
 
 }  // namespace
