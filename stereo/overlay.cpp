@@ -62,35 +62,78 @@ Taps tapsFor(double shiftPx) {
   return {static_cast<int>(n), static_cast<float>(1.0 - t), static_cast<float>(t)};
 }
 
-// The shifted overlay at eye column x (premultiplied RGBA, cleaned); false when all zero.
-bool sampleAt(const float* ov, int cols, const Taps& taps, int x, float o[4]) {
-  const int i0 = x + taps.n, i1 = i0 + 1;
-  const bool in0 = i0 >= 0 && i0 < cols, in1 = taps.w1 != 0 && i1 >= 0 && i1 < cols;
-  bool any = false;
-  for (int c = 0; c < 4; ++c) {
-    float v = 0;
-    if (in0) v = taps.w0 * finite(ov[i0 * 4 + c]);
-    if (in1) v += taps.w1 * finite(ov[i1 * 4 + c]);
-    o[c] = finite(v);
-    any = any || o[c] != 0;
+bool isZero(const float* px) { return px[0] == 0 && px[1] == 0 && px[2] == 0 && px[3] == 0; }
+
+// One row of the overlay as an eye row shows it. Only the overlay's columns that hold
+// anything are read, and only the eye columns whose taps reach them are composited, so a
+// sparse overlay (subtitles, a logo) costs little.
+struct ShiftedRow {
+  std::vector<float> clean;    // (cols + 2) * 4: overlay pixel i (finite values) at index i + 1
+  std::vector<float> shifted;  // eye columns [x0, x1]: the shifted overlay, 4 values each
+  int x0 = 0, x1 = -1;
+
+  void fill(const float* ov, int cols, const Taps& taps) {
+    int first = 0, last = cols - 1;  // the overlay's columns holding anything but zeros
+    while (first < cols && isZero(ov + first * 4)) ++first;
+    while (last >= first && isZero(ov + last * 4)) --last;
+    // Eye column x reads overlay columns x + n and x + n + 1: those that reach [first, last].
+    x0 = std::max(0, first - 1 - taps.n);
+    x1 = first > last ? x0 - 1 : std::min(cols - 1, last - taps.n);
+    if (x0 > x1) return;  // nothing to composite
+    clean.resize(static_cast<size_t>(cols + 2) * 4);
+    std::fill_n(clean.begin() + first * 4, 4, 0.0f);     // overlay column first - 1
+    std::fill_n(clean.begin() + (last + 2) * 4, 4, 0.0f);  // overlay column last + 1
+    for (int i = first * 4; i < (last + 1) * 4; ++i) clean[i + 4] = finite(ov[i]);
+    // Consecutive eye columns read consecutive overlay pixels: one straight loop.
+    const int n = (x1 - x0 + 1) * 4;
+    shifted.resize(n);
+    const float* a = clean.data() + (x0 + taps.n + 1) * 4;
+    const float* b = a + 4;
+    for (int i = 0; i < n; ++i) shifted[i] = finite(taps.w0 * a[i] + taps.w1 * b[i]);
   }
-  return any;
+};
+
+// Eye pixels e[0 .. count) (ch values apart) = o over e, o the shifted overlay (4 values a
+// pixel); pixels where o is all zero are skipped. The target's options are template
+// arguments so that the common case has no branches on them.
+template <bool kEyeAlpha, bool kStraight, bool kTransfer>
+void overRow(float* e, int ch, const float* o, int count, const OverlayTarget& target) {
+  for (int i = 0; i < count; ++i, e += ch, o += 4) {
+    if (isZero(o)) continue;
+    const float alpha = std::clamp(o[3], 0.0f, 1.0f), keep = 1.0f - alpha;
+    float eyeAlpha = 1.0f, outAlpha = 1.0f;
+    if constexpr (kEyeAlpha) {
+      eyeAlpha = finite(e[target.alphaChannel]);
+      outAlpha = alpha + keep * eyeAlpha;
+    }
+    for (int c = 0; c < 3; ++c) {
+      float v = e[c];
+      if constexpr (kTransfer) v = target.toCompose(v);
+      if constexpr (kStraight) v *= eyeAlpha;
+      float r = alpha >= 1.0f ? o[c] : o[c] + keep * finite(v);
+      if constexpr (kStraight) r = outAlpha > 0 ? r / outAlpha : r;
+      if constexpr (kTransfer) r = target.fromCompose(finite(r));
+      e[c] = finite(r);
+    }
+    if constexpr (kEyeAlpha) e[target.alphaChannel] = finite(outAlpha);
+  }
 }
 
-// e (one eye pixel) = o over e.
-void over(float* e, const float o[4], const OverlayTarget& target) {
-  const float alpha = std::clamp(o[3], 0.0f, 1.0f), keep = 1.0f - alpha;
-  const float eyeAlpha = target.alphaChannel >= 0 ? finite(e[target.alphaChannel]) : 1.0f;
-  const float outAlpha = alpha + keep * eyeAlpha;
-  for (int c = 0; c < 3; ++c) {
-    float v = target.toCompose ? target.toCompose(e[c]) : e[c];
-    if (target.straightAlpha) v *= eyeAlpha;
-    float r = alpha >= 1.0f ? o[c] : o[c] + keep * finite(v);
-    if (target.straightAlpha && outAlpha > 0) r /= outAlpha;
-    if (target.fromCompose) r = target.fromCompose(finite(r));
-    e[c] = finite(r);
-  }
-  if (target.alphaChannel >= 0) e[target.alphaChannel] = finite(outAlpha);
+template <bool kEyeAlpha, bool kStraight>
+void overRowFor(float* e, int ch, const float* o, int count, const OverlayTarget& target) {
+  if (target.toCompose)
+    overRow<kEyeAlpha, kStraight, true>(e, ch, o, count, target);
+  else
+    overRow<kEyeAlpha, kStraight, false>(e, ch, o, count, target);
+}
+
+void overRowFor(float* e, int ch, const float* o, int count, const OverlayTarget& target) {
+  if (target.alphaChannel < 0)
+    overRowFor<false, false>(e, ch, o, count, target);
+  else if (target.straightAlpha)
+    overRowFor<true, true>(e, ch, o, count, target);
+  else
+    overRowFor<true, false>(e, ch, o, count, target);
 }
 
 }  // namespace
@@ -102,12 +145,11 @@ void compositeOverlay(cv::Mat& eye, const cv::Mat& overlay, double shiftPx,
   if (std::abs(shiftPx) >= cols + 1.0) return;  // the whole overlay is beyond the eye's edge
   const Taps taps = tapsFor(shiftPx);
   tbb::parallel_for(tbb::blocked_range<int>(0, eye.rows, 16), [&](const tbb::blocked_range<int>& r) {
+    ShiftedRow row;
     for (int y = r.begin(); y < r.end(); ++y) {
-      const float* ov = overlay.ptr<float>(y);
-      float* row = eye.ptr<float>(y);
-      float o[4];
-      for (int x = 0; x < cols; ++x)
-        if (sampleAt(ov, cols, taps, x, o)) over(row + x * ch, o, target);
+      row.fill(overlay.ptr<float>(y), cols, taps);
+      if (row.x0 <= row.x1)
+        overRowFor(eye.ptr<float>(y) + row.x0 * ch, ch, row.shifted.data(), row.x1 - row.x0 + 1, target);
     }
   });
 }
