@@ -55,6 +55,11 @@ struct ConvertedFrame {
   std::optional<AutoConvergenceUsed> autoConvergence;  // set by the serial read stage
   std::optional<TranslucentReport> translucent;        // when the color file has a translucent layer
   LayeredScratch layered;                              // the layered conversion's working memory
+  // --overlay (overlay_stage.h): premultiplied RGBA composited over the eyes (empty: none),
+  // its file for messages, and the parallax it was composited at.
+  cv::Mat overlay;
+  std::string overlayFile;
+  std::optional<double> overlayParallaxPx;
   FrameTimes times;
   // Output staging, reused from frame to frame when a pipeline recycles the ConvertedFrame:
   cv::Mat packed;   // both eyes in a one-file layout (packLayout)

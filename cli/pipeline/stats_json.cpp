@@ -75,6 +75,7 @@ nlohmann::json frameStatsJson(const ConvertedFrame& f) {
                         {"pixels", f.translucent->pixels},
                         {"misplacement_px", {{"mean", f.translucent->meanMisplacementPx},
                                              {"max", f.translucent->maxMisplacementPx}}}};
+  if (f.overlayParallaxPx) j["overlay_parallax_px"] = *f.overlayParallaxPx;
   j["wall_ms"] = {{"read", f.times.readMs}, {"convert", f.times.convertMs},
                   {"write", f.times.writeMs}};
   return j;
