@@ -19,8 +19,6 @@ cv::Vec3f transformPoint(const cv::Matx44d& m, const cv::Vec3f& p) {
                    float(m(2, 0) * p[0] + m(2, 1) * p[1] + m(2, 2) * p[2] + m(2, 3)));
 }
 
-ProbeSet setOf(bool dynamic) { return dynamic ? ProbeSet::WithSun : ProbeSet::Indirect; }
-
 // Barycentric coordinates of p's projection onto triangle (a, b, c), clamped to the triangle.
 cv::Vec3f barycentric(const cv::Vec3f& a, const cv::Vec3f& b, const cv::Vec3f& c, const cv::Vec3f& p) {
   const cv::Vec3f e0 = b - a, e1 = c - a, d = p - a;
@@ -63,7 +61,7 @@ void prepareProbeFrame(ProbeFrame& out, const ProbeField& field, std::span<const
   out.objectSh.assign(items.size(), Sh9{});
   if (lookup == ProbeLookup::Object) {
     tbb::parallel_for(std::size_t(0), items.size(), [&](std::size_t i) {
-      out.objectSh[i] = lookupProbeField(field, meshCenterWorld(items[i]), setOf(items[i].dynamic));
+      out.objectSh[i] = lookupProbeField(field, meshCenterWorld(items[i]), ProbeSet::Indirect);
     });
     timeAverageObjects(out.objectSh, out.dynamic, timeAveraging, history);
   }
@@ -79,7 +77,7 @@ void prepareProbeFrame(ProbeFrame& out, const ProbeField& field, std::span<const
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m.positions.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t v = r.begin(); v < r.end(); ++v) {
           world[v] = transformPoint(items[i].modelToWorld, m.positions[v]);
-          sh[v] = lookupProbeField(field, cv::Vec3d(world[v]), setOf(items[i].dynamic));
+          sh[v] = lookupProbeField(field, cv::Vec3d(world[v]), ProbeSet::Indirect);
         }
       });
     });
@@ -90,7 +88,6 @@ void computeProbeLighting(ProbeLighting& out, const GBuffer& g, const Camera& ca
                           const ProbeField& field, const ProbeFrame& frame) {
   const cv::Size size = g.depth.size();
   out.irradiance.create(size, CV_32FC3);
-  out.sunWeight.create(size, CV_32F);
   out.reflection.create(size, CV_32FC3);
   const cv::Vec3f eye(eyePosition(cam));
   const TileGrid grid = makeTileGrid(size, 64, 32);
@@ -102,20 +99,16 @@ void computeProbeLighting(ProbeLighting& out, const GBuffer& g, const Camera& ca
       const cv::Vec3f* normal = g.normal.ptr<cv::Vec3f>(y);
       const cv::Vec3f* position = g.position.ptr<cv::Vec3f>(y);
       cv::Vec3f* irr = out.irradiance.ptr<cv::Vec3f>(y);
-      float* sunW = out.sunWeight.ptr<float>(y);
       cv::Vec3f* refl = out.reflection.ptr<cv::Vec3f>(y);
       for (int x = tile.x; x < tile.x + tile.width; ++x) {
         irr[x] = refl[x] = cv::Vec3f(0, 0, 0);
-        sunW[x] = 1;
         if (object[x] == 0) continue;
         assert(size_t(object[x]) < frame.itemOfObject.size() && frame.itemOfObject[size_t(object[x])] >= 0);
         const std::size_t item = size_t(frame.itemOfObject[size_t(object[x])]);
-        const bool dynamic = frame.dynamic[item];
-        sunW[x] = dynamic ? 0.0f : 1.0f;
         Sh9 sh;
         switch (frame.lookup) {
           case ProbeLookup::Object: sh = frame.objectSh[item]; break;
-          case ProbeLookup::Pixel: sh = lookupProbeField(field, cv::Vec3d(position[x]), setOf(dynamic)); break;
+          case ProbeLookup::Pixel: sh = lookupProbeField(field, cv::Vec3d(position[x]), ProbeSet::Indirect); break;
           case ProbeLookup::Vertex: {
             const std::uint32_t* idx = &frame.meshes[item]->indices[3 * size_t(triangle[x])];
             const std::vector<cv::Vec3f>& world = frame.vertexWorld[item];

@@ -24,8 +24,11 @@ enum class ProbeLookup {
   Pixel,   // looked up at every pixel's world position
 };
 
-// Per frame and independent of the view: what the lookup mode needs per draw item. Static
-// surfaces use ProbeSet::Indirect (they get the sun as direct light), dynamic ones WithSun.
+// Per frame and independent of the view: what the lookup mode needs per draw item. Every
+// surface, static or dynamic, uses ProbeSet::Indirect and gets the sun as direct light, which
+// its shadows then scale (the lightmap on static receivers; the proxy map and the cascades on
+// dynamic ones): a dynamic object in a static or dynamic shadow is darker in diffuse as well as
+// in its highlight.
 struct ProbeFrame {
   ProbeLookup lookup = ProbeLookup::Object;
   std::vector<int> itemOfObject;               // objectId -> draw item index, -1 for none
@@ -46,8 +49,7 @@ void prepareProbeFrame(ProbeFrame& out, const ProbeField& field, std::span<const
 
 // What the shading pass takes from the probes, per pixel of the G-buffer.
 struct ProbeLighting {
-  cv::Mat irradiance;  // CV_32FC3: diffuse irradiance from the probes (>= 0), sun included for dynamic objects
-  cv::Mat sunWeight;   // CV_32F: 1 where the sun is still added as direct light (static), 0 where it is in the SH
+  cv::Mat irradiance;  // CV_32FC3: diffuse irradiance from the probes (>= 0), without the sun (shading adds it)
   cv::Mat reflection;  // CV_32FC3: the environment's radiance along the mirror ray (reflective materials only)
 };
 

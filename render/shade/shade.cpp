@@ -126,7 +126,6 @@ struct ShadeRow {
   const int *object, *material;
   V3* out;
   const V3* probeIrr;
-  const float* probeSun;
   const V3* probeRefl;
   const float* sunVis;
   const V3* extraE;
@@ -142,7 +141,6 @@ ShadeRow shadeRow(cv::Mat& radiance, const GBuffer& g, const ShadeLighting& ligh
           g.materialId.ptr<int>(y),
           radiance.ptr<V3>(y),
           probes ? probes->irradiance.ptr<V3>(y) : nullptr,
-          probes ? probes->sunWeight.ptr<float>(y) : nullptr,
           probes ? probes->reflection.ptr<V3>(y) : nullptr,
           lighting.sunVisibility ? lighting.sunVisibility->ptr<float>(y) : nullptr,
           lighting.irradiance ? lighting.irradiance->ptr<V3>(y) : nullptr};
@@ -170,7 +168,7 @@ ShadeRow shadeRow(cv::Mat& radiance, const GBuffer& g, const ShadeLighting& ligh
   const float nDotL = std::max(dot(n, k.toSun), 0.0f) * (row.sunVis ? row.sunVis[x] : 1.0f);  // shadowed sun
   const float up = std::clamp(0.5f + 0.5f * n.z, 0.0f, 1.0f);
   const V3 skyE = k.piI * (up * (k.horizon + std::max(n.z, 0.0f) * k.skyDelta) + (1.0f - up) * k.ground);
-  const V3 irr = row.probeIrr ? (row.probeSun[x] * nDotL) * k.sunE + row.probeIrr[x]
+  const V3 irr = row.probeIrr ? nDotL * k.sunE + row.probeIrr[x]
                  : row.extraE ? nDotL * k.sunE + skyE + row.extraE[x]
                               : nDotL * k.sunE + skyE;
   V3 c{albedo.x * irr.x * k.invPi, albedo.y * irr.y * k.invPi, albedo.z * irr.z * k.invPi};

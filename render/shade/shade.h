@@ -33,9 +33,10 @@ struct ShadeLighting {
 // is bit-identical for any thread count. Materials are indexed by the G-buffer's materialId
 // (an id past the scene's materials is a broken contract: assert).
 // With lighting.probes, the probes' irradiance replaces the sky's (and the baked bounce), the
-// sun's direct light is scaled by probes->sunWeight (0 where the probes carry it) and by the
-// sun visibility, and mirror reflections show probes->reflection (the environment map of the
-// volume the pixel is in). Without, the sky model lights the pixel, plus lighting.irradiance.
+// sun stays direct light scaled by the sun visibility on every surface, static or dynamic (so
+// a dynamic object's diffuse sun and its highlight are shadowed alike), and mirror reflections
+// show probes->reflection (the environment map of the volume the pixel is in). Without, the
+// sky model lights the pixel, plus lighting.irradiance.
 void shadeFrame(cv::Mat& radiance, const GBuffer& g, const Camera& cam, const Scene& scene,
                 const ShadeLighting& lighting = {});
 

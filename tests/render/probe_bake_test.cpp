@@ -210,7 +210,7 @@ RenderedFrame renderWithProbes(ProbeLookup lookup, int frames = 1) {
   return rf;
 }
 
-TEST(ProbeLighting, PixelLookupIsTheFieldAtThePixelAndDynamicPixelsCarryTheSun) {
+TEST(ProbeLighting, PixelLookupIsTheIndirectFieldAtThePixelForStaticAndDynamicObjects) {
   const Baked& b = baked();
   const RenderedFrame rf = renderWithProbes(ProbeLookup::Pixel);
   const GBuffer& g = rf.center.gbuffer;
@@ -222,8 +222,7 @@ TEST(ProbeLighting, PixelLookupIsTheFieldAtThePixelAndDynamicPixelsCarryTheSun) 
       if (id == 0) continue;
       const bool dyn = rf.pose.items[size_t(id - 1)].dynamic;
       dynamicPixels += dyn;
-      EXPECT_EQ(l.sunWeight.at<float>(y, x), dyn ? 0.0f : 1.0f);
-      const Sh9 sh = lookupProbeField(b.field, cv::Vec3d(g.position.at<cv::Vec3f>(y, x)), dyn ? ProbeSet::WithSun : ProbeSet::Indirect);
+      const Sh9 sh = lookupProbeField(b.field, cv::Vec3d(g.position.at<cv::Vec3f>(y, x)), ProbeSet::Indirect);
       const cv::Vec3f e = shEvaluate(sh, g.normal.at<cv::Vec3f>(y, x));
       for (int k = 0; k < 3; ++k) EXPECT_NEAR(l.irradiance.at<cv::Vec3f>(y, x)[k], std::max(e[k], 0.0f), 1e-5);
       ++checked;
@@ -237,14 +236,13 @@ TEST(ProbeLighting, ObjectLookupIsOneShPerObjectAtItsMeshCenter) {
   const Baked& b = baked();
   const RenderedFrame rf = renderWithProbes(ProbeLookup::Object);
   for (std::size_t i = 0; i < rf.pose.items.size(); ++i) {
-    const Sh9 expected = lookupProbeField(b.field, meshCenterWorld(rf.pose.items[i]),
-                                          rf.pose.items[i].dynamic ? ProbeSet::WithSun : ProbeSet::Indirect);
+    const Sh9 expected = lookupProbeField(b.field, meshCenterWorld(rf.pose.items[i]), ProbeSet::Indirect);
     EXPECT_TRUE(sameBits(rf.probeFrame.objectSh[i], expected)) << i;  // first frame: no averaging
   }
   const RenderedFrame later = renderWithProbes(ProbeLookup::Object, 3);
   const std::size_t car = 2;
   ASSERT_GT(volumeFadeWeight(b.field.volumes[1], meshCenterWorld(later.pose.items[car])), 0);
-  const Sh9 now = lookupProbeField(b.field, meshCenterWorld(later.pose.items[car]), ProbeSet::WithSun);
+  const Sh9 now = lookupProbeField(b.field, meshCenterWorld(later.pose.items[car]), ProbeSet::Indirect);
   EXPECT_FALSE(sameBits(later.probeFrame.objectSh[car], now));  // averaged with the frames before
 }
 
