@@ -1,9 +1,9 @@
 #pragma once
 // The baked light-probe field of a scene: the global probe and every irradiance volume's probe
 // array (irradiance SH, already convolved and deringed), and the lookup that blends them at a
-// world point. Each probe comes in two sets: `Indirect` (sky, bounce and overrides) for surfaces
-// that get the sun as direct light, and `WithSun` (the sun packed in as SH, scaled by its
-// visibility at the probe) for dynamic objects, which then get the sun at no extra cost.
+// world point. Each probe comes in two sets: `Indirect` (sky, bounce and overrides), what the
+// shading lights every surface with (the sun is added as direct light, with its shadows), and
+// `WithSun` (the sun packed in as SH, scaled by its visibility at the probe).
 
 #include <array>
 #include <cstdint>
