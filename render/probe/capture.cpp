@@ -15,6 +15,18 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The sun visibility of every drawn texel of g (1 on sky texels, which the shading does not read).
+void captureSunVisibility(cv::Mat& out, const GBuffer& g, const ShadowMap& map, const ShadowBias& bias) {
+  out.create(g.depth.size(), CV_32F);
+  for (int j = 0; j < out.rows; ++j) {
+    const int* id = g.objectId.ptr<int>(j);
+    const cv::Vec3f* nrm = g.normal.ptr<cv::Vec3f>(j);
+    const cv::Vec3f* pos = g.position.ptr<cv::Vec3f>(j);
+    float* v = out.ptr<float>(j);
+    for (int i = 0; i < out.cols; ++i) v[i] = id[i] == 0 ? 1.0f : shadowVisibility(map, pos[i], nrm[i], bias);
+  }
+}
+
 }  // namespace
 
 void captureProbe(ProbeCapture& out, CaptureScratch& s, const Scene& scene, std::span<const DrawItem> items,
@@ -37,7 +49,12 @@ void captureProbe(ProbeCapture& out, CaptureScratch& s, const Scene& scene, std:
     cam.interaxial = 0;
     cam.convergence = kInf;
     rasterize(s.gbuffer, s.raster, cam, items, raster);
-    shadeFrame(s.shaded, s.gbuffer, cam, scene);
+    ShadeLighting lighting;
+    if (settings.sunShadows) {
+      captureSunVisibility(s.sunVisibility, s.gbuffer, *settings.sunShadows, settings.shadowBias);
+      lighting.sunVisibility = &s.sunVisibility;
+    }
+    shadeFrame(s.shaded, s.gbuffer, cam, scene, lighting);
     storeThroughFormat(s.shaded, HdrFormat::Half16);
     s.shaded.copyTo(out.radiance.faces[size_t(face)]);
     for (int j = 0; j < n; ++j) {

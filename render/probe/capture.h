@@ -1,7 +1,8 @@
 #pragma once
 // Probe capture: the renderer itself renders a cubemap at the probe's position (rasterize and
-// shade the static geometry, six 90-degree faces, stored through 16F like any render target),
-// and the capture measures what the probe's validity and the packed sun need: the share of the
+// shade the static geometry, six 90-degree faces, stored through 16F like any render target;
+// the sun shadowed by a map of the static casters, so that bounce light from shadowed and
+// enclosed places is as dark as they are), and the capture measures what the probe's validity and the packed sun need: the share of the
 // sphere covered by back faces (a probe inside geometry sees the inside of its walls) and the
 // sun's visibility from the probe.
 
@@ -12,6 +13,7 @@
 #include "render/raster/rasterize.h"
 #include "render/scene/mesh.h"
 #include "render/scene/scene.h"
+#include "render/shadow/shadow_map.h"
 
 namespace s3d {
 
@@ -19,6 +21,10 @@ struct CaptureSettings {
   int faceSize = 16;     // texels per face side, >= 1
   double nearZ = 0.05;   // metres: geometry nearer than this to the probe is not seen
   double farZ = 5000;    // metres
+  // The static casters' shadow map that shades the captured surfaces (2x2 PCF with this bias);
+  // null: an unshadowed sun. Not owned.
+  const ShadowMap* sunShadows = nullptr;
+  ShadowBias shadowBias{0.05, 0.05, 0.5, 1.0};
 };
 
 struct ProbeCapture {
@@ -32,10 +38,11 @@ struct CaptureScratch {
   GBuffer gbuffer;
   RasterScratch raster;
   cv::Mat shaded;
+  cv::Mat sunVisibility;  // CV_32F per face texel, with settings.sunShadows
 };
 
 // Captures at `position` (world metres) everything in `items` (back faces drawn too) as lit by
-// the scene's sun and sky (render/shade/shade.h). Deterministic: the same bits for any thread
+// the scene's sun, shadowed by settings.sunShadows, and sky (render/shade/shade.h). Deterministic: the same bits for any thread
 // count. Throws std::invalid_argument for a face size below 1 or bad draw items (as rasterize).
 void captureProbe(ProbeCapture& out, CaptureScratch& scratch, const Scene& scene, std::span<const DrawItem> items,
                   const cv::Vec3d& position, const CaptureSettings& settings);

@@ -41,6 +41,23 @@ std::array<Sh9, 2> probeIrradiance(const Sh9& radiance, const Scene& scene, cons
 
 namespace {
 
+// The captures' shadow map of the static casters: one for the whole bake, fitted around every
+// caster. 2048 texels over the casters' extent (2 cm for a 40 m yard, 10 cm for a 200 m track)
+// is far finer than what a 16-texel face resolves; the margin keeps PCF taps at the casters'
+// outline inside the map (as the lightmap's bake map).
+constexpr int kCaptureShadowResolution = 2048;
+constexpr double kCaptureShadowMarginM = 1.0;
+
+// The static items that cast sun shadows (ground planes and ribbons do not).
+std::vector<DrawItem> sunCasters(const Scene& scene, std::span<const DrawItem> items) {
+  std::vector<DrawItem> casters;
+  for (const DrawItem& d : items) {
+    assert(d.objectId >= 1 && d.objectId <= scene.instances.size());  // instance index + 1 (frame_scene.h)
+    if (!isGroundPrimitive(scene.instances[d.objectId - 1].primitive)) casters.push_back(d);
+  }
+  return casters;
+}
+
 // One capture of the bake: the global probe (volume -1), a probe of a volume, or a volume's
 // environment (at its center).
 struct CaptureJob {
@@ -129,6 +146,10 @@ ProbeField bakeProbeField(const Scene& scene, const SceneMeshes& meshes, BakeSta
   CaptureSettings cs;
   cs.faceSize = ps.faceSize;
   cs.farZ = scene.camera.farZ;
+  ShadowMap sunShadows;
+  if (renderCasterShadowMap(sunShadows, lightBasis(scene.sun.direction), sunCasters(scene, items), kCaptureShadowMarginM,
+                            kCaptureShadowResolution))
+    cs.sunShadows = &sunShadows;
   const std::vector<CaptureJob> jobs = captureJobs(ps);
   ProbeField field = emptyField(scene);
 

@@ -17,7 +17,7 @@ namespace s3d {
 namespace {
 
 constexpr char kMagic[8] = {'S', '3', 'D', 'P', 'R', 'O', 'B', '1'};
-constexpr std::uint64_t kFormatVersion = 1;  // bump when the bake's math changes
+constexpr std::uint64_t kFormatVersion = 2;  // bump when the bake's math changes (2: shadowed captures)
 
 struct Hasher {
   std::uint64_t h = 1469598103934665603ull;

@@ -109,6 +109,12 @@ struct CarPrim {        // body box, cabin box and four wheel cylinders in one m
 
 using Primitive = std::variant<PlanePrim, BoxPrim, SpherePrim, CylinderPrim, RibbonPrim, WallPrim, CarPrim>;
 
+// Planes and ribbons lie on the ground, facing up: they cast no sun shadow onto anything the
+// renderer shows, so the shadow maps of static casters leave them out.
+inline bool isGroundPrimitive(const Primitive& p) {
+  return std::holds_alternative<PlanePrim>(p) || std::holds_alternative<RibbonPrim>(p);
+}
+
 // ---- Instances ----
 
 // Object-to-parent transform: translate * rotate * scale (scale applied first). Rotation is

@@ -21,8 +21,6 @@ constexpr int kGroundRing = 8;
 constexpr float kGroundRadiusM = 3.0f;
 constexpr double kMinUvArea = 1e-12;  // twice the uv area, m^2: below it a triangle is degenerate in uv
 
-bool isGround(const Primitive& p) { return std::holds_alternative<PlanePrim>(p) || std::holds_alternative<RibbonPrim>(p); }
-
 cv::Vec3d apply(const cv::Matx44d& m, const cv::Vec3f& p) {
   return {m(0, 0) * p[0] + m(0, 1) * p[1] + m(0, 2) * p[2] + m(0, 3), m(1, 0) * p[0] + m(1, 1) * p[1] + m(1, 2) * p[2] + m(1, 3),
           m(2, 0) * p[0] + m(2, 1) * p[1] + m(2, 2) * p[2] + m(2, 3)};
@@ -148,7 +146,7 @@ StaticScene staticScene(const Scene& scene, const SceneMeshes& meshes) {
     const Mesh& mesh = meshes.meshes[meshes.instanceMesh[i]];
     const cv::Matx44d m = instanceToWorld(scene, meshes, i, 0.0);
     st.world.push_back(toWorld(mesh, m, int(i) + 1));
-    if (!isGround(inst.primitive)) {
+    if (!isGroundPrimitive(inst.primitive)) {
       DrawItem d;
       d.mesh = &mesh;
       d.modelToWorld = m;
@@ -180,20 +178,7 @@ struct CasterMap {
 
 CasterMap casterMap(const std::vector<DrawItem>& casters, const LightBasis& basis, const LightmapSettings& s) {
   CasterMap out;
-  double lo[2] = {kInf, kInf}, hi[2] = {-kInf, -kInf};
-  for (const DrawItem& d : casters)
-    for (const cv::Vec3f& q : d.mesh->positions) {
-      const cv::Vec3d p = apply(d.modelToWorld, q);
-      const double u = p.dot(basis.right), v = p.dot(basis.up);
-      lo[0] = std::min(lo[0], u), hi[0] = std::max(hi[0], u);
-      lo[1] = std::min(lo[1], v), hi[1] = std::max(hi[1], v);
-      out.have = true;
-    }
-  if (!out.have) return out;
-  const double cu = 0.5 * (lo[0] + hi[0]), cv_ = 0.5 * (lo[1] + hi[1]);
-  const double radius = 0.5 * std::max(hi[0] - lo[0], hi[1] - lo[1]) + kCasterMarginM;
-  fitShadowMap(out.map, basis, cu * basis.right + cv_ * basis.up, radius, s.bakeShadowResolution);
-  renderShadowMap(out.map, casters);
+  out.have = renderCasterShadowMap(out.map, basis, casters, kCasterMarginM, s.bakeShadowResolution);
   return out;
 }
 

@@ -20,6 +20,11 @@ struct MapTri {
   int x0, y0, x1, y1;  // texels whose centers may be covered, inclusive, clipped to the map
 };
 
+cv::Vec3d worldPoint(const cv::Matx44d& m, const cv::Vec3f& q) {
+  return {m(0, 0) * q[0] + m(0, 1) * q[1] + m(0, 2) * q[2] + m(0, 3), m(1, 0) * q[0] + m(1, 1) * q[1] + m(1, 2) * q[2] + m(1, 3),
+          m(2, 0) * q[0] + m(2, 1) * q[1] + m(2, 2) * q[2] + m(2, 3)};
+}
+
 double edge(double ax, double ay, double bx, double by, double px, double py) {
   return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
 }
@@ -31,13 +36,9 @@ std::vector<MapTri> setupCasters(const ShadowMap& map, std::span<const DrawItem>
   std::vector<cv::Vec3d> light;  // per vertex: x, y (texels), d
   for (const DrawItem& item : casters) {
     assert(item.mesh);
-    const cv::Matx44d& m = item.modelToWorld;
     light.resize(item.mesh->positions.size());
     for (std::size_t i = 0; i < light.size(); ++i) {
-      const cv::Vec3f& q = item.mesh->positions[i];
-      const cv::Vec3d p(m(0, 0) * q[0] + m(0, 1) * q[1] + m(0, 2) * q[2] + m(0, 3),
-                        m(1, 0) * q[0] + m(1, 1) * q[1] + m(1, 2) * q[2] + m(1, 3),
-                        m(2, 0) * q[0] + m(2, 1) * q[1] + m(2, 2) * q[2] + m(2, 3));
+      const cv::Vec3d p = worldPoint(item.modelToWorld, item.mesh->positions[i]);
       light[i] = {(p.dot(b.right) - map.u0) / map.texelM, (map.v0 - p.dot(b.up)) / map.texelM, -p.dot(b.toSun)};
     }
     const std::vector<std::uint32_t>& idx = item.mesh->indices;
@@ -116,6 +117,25 @@ void renderShadowMap(ShadowMap& map, std::span<const DrawItem> casters) {
   constexpr int kBand = 16;
   const int bands = (map.depth.rows + kBand - 1) / kBand;
   tbb::parallel_for(0, bands, [&](int b) { drawBand(map.depth, tris, b * kBand, std::min(map.depth.rows, (b + 1) * kBand)); });
+}
+
+bool renderCasterShadowMap(ShadowMap& map, const LightBasis& basis, std::span<const DrawItem> casters, double marginM,
+                           int size) {
+  constexpr double kInfD = std::numeric_limits<double>::infinity();  // the empty bounds' start
+  double lo[2] = {kInfD, kInfD}, hi[2] = {-kInfD, -kInfD};
+  for (const DrawItem& d : casters)
+    for (const cv::Vec3f& q : d.mesh->positions) {
+      const cv::Vec3d p = worldPoint(d.modelToWorld, q);
+      const double u = p.dot(basis.right), v = p.dot(basis.up);
+      lo[0] = std::min(lo[0], u), hi[0] = std::max(hi[0], u);
+      lo[1] = std::min(lo[1], v), hi[1] = std::max(hi[1], v);
+    }
+  if (!(lo[0] <= hi[0])) return false;
+  const double cu = 0.5 * (lo[0] + hi[0]), cv_ = 0.5 * (lo[1] + hi[1]);
+  const double radius = 0.5 * std::max(hi[0] - lo[0], hi[1] - lo[1]) + marginM;
+  fitShadowMap(map, basis, cu * basis.right + cv_ * basis.up, radius, size);
+  renderShadowMap(map, casters);
+  return true;
 }
 
 float shadowBiasM(const ShadowBias& b, float cosTheta) {

@@ -44,6 +44,13 @@ void fitShadowMap(ShadowMap& map, const LightBasis& basis, const cv::Vec3d& cent
 // is the minimum over the triangles that cover it, so it is the same for any thread count.
 void renderShadowMap(ShadowMap& map, std::span<const DrawItem> casters);
 
+// A map of `size` texels fitted to the light-space bounds of `casters` plus `marginM` on every
+// side (> 0; so PCF taps at their outline stay inside it), then rendered (renderShadowMap): the map
+// of a bake, which covers every caster at once. False, and the map left as it was, when the
+// casters have no vertex.
+bool renderCasterShadowMap(ShadowMap& map, const LightBasis& basis, std::span<const DrawItem> casters, double marginM,
+                           int size);
+
 // Depth bias for a receiver whose normal makes angle theta with the sun: b0 + b1 * tan(theta),
 // clamped to maxBiasM (docs/renderer.md section 5, the CPU form); grazing angles and
 // back-facing normals get the clamp rather than inf.

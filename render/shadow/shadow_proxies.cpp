@@ -20,7 +20,7 @@ ShadowProxies buildShadowProxies(const Scene& scene, const SceneMeshes& meshes) 
     const SceneInstance& inst = scene.instances[i];
     if (inst.dynamic) continue;
     const Primitive& p = inst.primitive;
-    if (std::holds_alternative<PlanePrim>(p) || std::holds_alternative<RibbonPrim>(p)) continue;
+    if (isGroundPrimitive(p)) continue;
     const cv::Matx44d world = instanceToWorld(scene, meshes, i, 0.0);
     const Mesh& mesh = meshes.meshes[meshes.instanceMesh[i]];
     if (std::holds_alternative<WallPrim>(p)) {
