@@ -142,7 +142,8 @@ constexpr int kMinSpan = 8;
 
 void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuffer& it,
                      const float* src, const float* depthSrc, int channels, int srcWidth,
-                     int marginPx, Filter filter, bool diagnostics, bool streamRows) {
+                     int marginPx, Filter filter, std::span<const int> nearest, bool diagnostics,
+                     bool streamRows) {
   const int w = it.width;
   // Positions and taps go in whole groups of four (no scalar tails): up to three pixels
   // past a range, into these padded arrays, from the item buffer's padding at the end.
@@ -152,7 +153,8 @@ void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuff
   row.tap1.resize(padded);
   row.weight.resize(padded);
   row.nearest.resize(padded);
-  const bool stream = streamRows && channels == 4 && reinterpret_cast<uintptr_t>(dst) % 16 == 0;
+  const bool stream =
+      streamRows && channels == 4 && nearest.empty() && reinterpret_cast<uintptr_t>(dst) % 16 == 0;
   int empties = 0;
   const float* key = it.key.data() + 1;
   auto general = [&](int x0, int x1) {
@@ -162,7 +164,7 @@ void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuff
     empties += positionsRange(row.srcX.data(), it, x0, xe);
     for (int x = x1; x < xe; ++x) empties -= !(key[x] < kEmptyKey);
     tapsRange(row, srcWidth, channels, size_t(x0), size_t(xe));
-    sampleRange(dst, depthDst, src, depthSrc, channels, srcWidth, row, filter, size_t(x0),
+    sampleRange(dst, depthDst, src, depthSrc, channels, srcWidth, row, filter, nearest, size_t(x0),
                 size_t(x1), stream);
   };
   // Pixel x (bin x + 1) lies on a chain when both of its bin pairs do: same[x] and
@@ -185,7 +187,7 @@ void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuff
     x1 = std::min(x1, srcWidth - hi - base);
     if (x1 - x0 < kMinSpan) continue;
     general(pending, x0);
-    sampleSpan(dst, depthDst, src, depthSrc, channels, x0, x1, base, t, filter, stream);
+    sampleSpan(dst, depthDst, src, depthSrc, channels, x0, x1, base, t, filter, nearest, stream);
     if (diagnostics)
       for (int q = x0; q < x1; ++q) row.srcX[size_t(q)] = float(q + base) + t + 0.5f;
     pending = x1;

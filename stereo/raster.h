@@ -7,6 +7,7 @@
 // the sampling loop over the channels is lean.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "stereo/item_buffer.h"
@@ -43,10 +44,11 @@ void computeTaps(RasterRow& row, int srcWidth, int channels);
 
 // Samples `channels` interleaved floats per pixel from src (srcWidth pixels) at the taps
 // of `row` into dst (row.srcX.size() pixels, same channel count), and the eye's depth
-// (nearest pixel of depthSrc) into depthDst. Indices clamp at the source edges. Color of
-// Empty pixels is zero. stream: as for rasterSampleRow.
+// (nearest pixel of depthSrc) into depthDst; the channels in `nearest` (indices below
+// channels) from the nearest pixel too, whatever the filter. Indices clamp at the source
+// edges. Color of Empty pixels is zero. stream: as for rasterSampleRow.
 void sampleRow(float* dst, float* depthDst, const float* src, const float* depthSrc, int channels,
-               int srcWidth, const RasterRow& row, Filter filter, bool stream);
+               int srcWidth, const RasterRow& row, Filter filter, std::span<const int> nearest, bool stream);
 
 // rasterPositions, computeTaps and sampleRow of one moving eye's row in one pass: the
 // same output, except that along chains of consecutive source pixels with one shift
@@ -56,11 +58,13 @@ void sampleRow(float* dst, float* depthDst, const float* src, const float* depth
 // srcWidth pixels, as in sampleRow. `row` is scratch, left as rasterPositions and
 // computeTaps leave it in its first items.width entries (srcX of chain pixels only with
 // diagnostics); its per-pixel arrays hold 3 more (whole groups of four), so its size is
-// not the row's width. stream: write dst with streaming stores where they apply (RGBA, a
-// 16-byte aligned row); the same output. The items may hold implied chains (item_buffer.h):
-// they are sampled as the spans they are, and their bins are never read.
+// not the row's width. `nearest`: as for sampleRow. stream: write dst with streaming stores
+// where they apply (RGBA, no `nearest`, a 16-byte aligned row); the same output. The items
+// may hold implied chains (item_buffer.h): they are sampled as the spans they are, and their
+// bins are never read.
 void rasterSampleRow(float* dst, float* depthDst, RasterRow& row, const ItemBuffer& items,
                      const float* src, const float* depthSrc, int channels, int srcWidth,
-                     int marginPx, Filter filter, bool diagnostics, bool stream);
+                     int marginPx, Filter filter, std::span<const int> nearest, bool diagnostics,
+                     bool stream);
 
 }  // namespace s3d

@@ -54,7 +54,7 @@ struct StageClock {
 };
 
 void validate(const cv::Mat& color, const cv::Mat& depth, std::span<const EyeView> eyes,
-              int outWidth) {
+              int outWidth, const ReprojectSettings& settings) {
   if (color.empty() || color.depth() != CV_32F)
     throw std::invalid_argument("reproject: color must be a non-empty CV_32F image");
   if (depth.type() != CV_32FC1 || depth.size() != color.size())
@@ -63,6 +63,10 @@ void validate(const cv::Mat& color, const cv::Mat& depth, std::span<const EyeVie
     throw std::invalid_argument("reproject: output width must be in [1, source width] and "
                                 "leave an even overscan margin");
   if (eyes.empty()) throw std::invalid_argument("reproject: no eye requested");
+  for (const int k : settings.nearestChannels)
+    if (k < 0 || k >= color.channels())
+      throw std::invalid_argument("reproject: nearest channel " + std::to_string(k) + " is not one of the color's " +
+                                  std::to_string(color.channels()) + " channels");
 }
 
 // OutputStores::Auto (reproject.h): stream when the outputs would not stay in the cache.
@@ -160,7 +164,7 @@ void ownViewRow(const RowContext& f, Scratch& s, LocalStats& ls, StageClock& clo
   computeTaps(s.raster, f.srcW, f.ch);
   clock.lap(ls, kRaster);
   sampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), f.color.ptr<float>(y), depthRow, f.ch,
-            f.srcW, s.raster, f.settings.filter, f.stream);
+            f.srcW, s.raster, f.settings.filter, f.settings.nearestChannels, f.stream);
 }
 
 // A moving eye's row: scatter, fill, then positions, taps and sampling in one pass (its time
@@ -175,7 +179,7 @@ void movingEyeRow(const RowContext& f, Scratch& s, LocalStats& ls, StageClock& c
   clock.lap(ls, kFill);
   rasterSampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), s.raster, s.items,
                   f.color.ptr<float>(y), depthRow, f.ch, f.srcW, f.margin, f.settings.filter,
-                  f.diag || f.wantStats, f.stream);
+                  f.settings.nearestChannels, f.diag || f.wantStats, f.stream);
 }
 
 // Diagnostics of one eye's row: classes, and per pixel the full parallax d of the surface
@@ -247,7 +251,7 @@ void collectStats(ReprojectStats& st, const RowContext& f, tbb::combinable<Local
 void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat& depth,
                const DepthEncoding& enc, const StereoRig& rig, std::span<const EyeView> eyes,
                int outWidth, const ReprojectSettings& settings, ReprojectStats* stats) {
-  validate(color, depth, eyes, outWidth);
+  validate(color, depth, eyes, outWidth, settings);
   const auto start = std::chrono::steady_clock::now();
   const int srcW = color.cols, h = color.rows, ch = color.channels();
   const size_t nEyes = eyes.size();

@@ -41,6 +41,10 @@ struct ReprojectSettings {
   OutputStores stores = OutputStores::Auto;  // the same output either way
   bool diagnostics = false;   // fill EyeResult's diagnostic planes
   bool stats = false;         // fill ReprojectStats (counts, percentiles, time per stage)
+  // Channels (indices into the color's channels) taken from the nearest source pixel whatever
+  // `filter` is: integer AOVs such as an object id, which a filter would blend at an edge into
+  // an id that no object has. Empty pixels get 0 in them too.
+  std::vector<int> nearestChannels;
 };
 
 struct EyeResult {

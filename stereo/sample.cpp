@@ -142,18 +142,32 @@ void sampleCubic(float* dst, const float* src, int ch, int srcWidth, const Raste
   }
 }
 
+// The channels in `nearest` of output pixels [x0, x1) from source pixel x + offset (an
+// integer AOV is copied, never filtered); nearestPx, when given, holds the source pixel per
+// output pixel instead.
+void copyNearestChannels(float* dst, const float* src, int ch, std::span<const int> nearest,
+                         const int32_t* nearestPx, ptrdiff_t offset, size_t x0, size_t x1) {
+  for (const int k : nearest)
+    for (size_t x = x0; x < x1; ++x)
+      dst[x * size_t(ch) + size_t(k)] = src[(nearestPx ? ptrdiff_t(nearestPx[x]) : ptrdiff_t(x) + offset) * ch + k];
+}
+
 }  // namespace
 
 void sampleRange(float* dst, float* depthDst, const float* src, const float* depthSrc, int ch,
-                 int srcWidth, const RasterRow& row, Filter filter, size_t x0, size_t x1,
-                 bool stream) {
-  if (filter == Filter::Linear && ch == 4) return sampleLinear4(dst, src, depthDst, depthSrc, row, x0, x1, stream);
-  switch (filter) {
-    case Filter::Nearest: sampleNearestTaps(dst, src, ch, row, x0, x1); break;
-    case Filter::Cubic: sampleCubic(dst, src, ch, srcWidth, row, x0, x1); break;
-    case Filter::Linear: sampleLinear(dst, src, ch, row, x0, x1); break;
+                 int srcWidth, const RasterRow& row, Filter filter, std::span<const int> nearest,
+                 size_t x0, size_t x1, bool stream) {
+  if (filter == Filter::Linear && ch == 4) {
+    sampleLinear4(dst, src, depthDst, depthSrc, row, x0, x1, stream);
+  } else {
+    switch (filter) {
+      case Filter::Nearest: sampleNearestTaps(dst, src, ch, row, x0, x1); break;
+      case Filter::Cubic: sampleCubic(dst, src, ch, srcWidth, row, x0, x1); break;
+      case Filter::Linear: sampleLinear(dst, src, ch, row, x0, x1); break;
+    }
+    for (size_t x = x0; x < x1; ++x) depthDst[x] = depthSrc[row.nearest[x]];
   }
-  for (size_t x = x0; x < x1; ++x) depthDst[x] = depthSrc[row.nearest[x]];
+  if (filter != Filter::Nearest) copyNearestChannels(dst, src, ch, nearest, row.nearest.data(), 0, x0, x1);
 }
 
 void zeroEmpty(float* dst, int channels, const RasterRow& row) {
@@ -167,7 +181,7 @@ void zeroEmpty(float* dst, int channels, const RasterRow& row) {
 // position falls in; cubic x + base - 1 .. x + base + 2.
 void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* __restrict src,
                 const float* __restrict depthSrc, int ch, int x0, int x1, int base, float t,
-                Filter filter, bool stream) {
+                Filter filter, std::span<const int> nearest, bool stream) {
   const int nearestBase = base + (t >= 0.5f);
   const size_t n = size_t(x1 - x0);
   if (filter == Filter::Linear && ch == 4) {
@@ -204,12 +218,15 @@ void sampleSpan(float* __restrict dst, float* __restrict depthDst, const float* 
     }
   }
   std::memcpy(depthDst + x0, depthSrc + x0 + nearestBase, n * sizeof(float));
+  if (filter != Filter::Nearest) copyNearestChannels(dst, src, ch, nearest, nullptr, nearestBase, size_t(x0), size_t(x1));
 }
 
 void sampleRow(float* dst, float* depthDst, const float* src, const float* depthSrc, int channels,
-               int srcWidth, const RasterRow& row, Filter filter, bool streamRows) {
-  const bool stream = streamRows && channels == 4 && reinterpret_cast<uintptr_t>(dst) % 16 == 0;
-  sampleRange(dst, depthDst, src, depthSrc, channels, srcWidth, row, filter, 0, row.srcX.size(), stream);
+               int srcWidth, const RasterRow& row, Filter filter, std::span<const int> nearest,
+               bool streamRows) {
+  const bool stream =
+      streamRows && channels == 4 && nearest.empty() && reinterpret_cast<uintptr_t>(dst) % 16 == 0;
+  sampleRange(dst, depthDst, src, depthSrc, channels, srcWidth, row, filter, nearest, 0, row.srcX.size(), stream);
   if (stream) endStreaming();
   zeroEmpty(dst, channels, row);
 }

@@ -224,7 +224,7 @@ RowOutput convertRow(const Row& r, const std::vector<float>& src, const std::vec
   out.depth.assign(size_t(r.outW), 0.f);
   RasterRow row;
   rasterSampleRow(out.color.data(), out.depth.data(), row, it, src.data(), depthSrc.data(), ch,
-                  r.srcW, r.margin, filter, diagnostics, false);
+                  r.srcW, r.margin, filter, {}, diagnostics, false);
   out.hasEmpty = row.hasEmpty;
   if (diagnostics) {
     out.srcX.assign(row.srcX.begin(), row.srcX.begin() + r.outW);

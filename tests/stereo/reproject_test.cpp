@@ -158,6 +158,55 @@ TEST(Reproject, AllChannelsFollowTheSameMapping) {
   }
 }
 
+// An object-id channel beside the color: ids 1 (background) and 100 (a foreground box), so
+// that any blend of the two is an id no object has.
+TEST(Reproject, NearestChannelsAreCopiedFromTheNearestSourcePixelUnderEveryFilter) {
+  const int w = 240, h = 2, margin = 8;
+  const StereoRig rig = rigFor(20, 10);
+  cv::Mat depth = test::depthFromFunction(w, h, [](int x, int) { return x >= 90 && x < 150 ? 2.6f : 14.f; });  // fractional shifts
+  for (int ch : {4, 5}) {  // 4: the RGBA fast paths (linear taps, chain spans, streaming stores)
+    cv::Mat color(h, w, CV_32FC(ch));
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        float* p = color.ptr<float>(y) + x * ch;
+        for (int c = 0; c + 1 < ch; ++c) p[c] = float(c + 1) * (float(x) + 0.5f);
+        p[ch - 1] = x >= 90 && x < 150 ? 100.f : 1.f;
+      }
+    for (Filter f : {Filter::Linear, Filter::Cubic}) {
+      for (OutputStores stores : {OutputStores::Cached, OutputStores::Streaming}) {
+        ReprojectSettings plain, nearest, reference;
+        plain.filter = nearest.filter = f;
+        plain.stores = nearest.stores = reference.stores = stores;
+        nearest.nearestChannels = {ch - 1};
+        reference.filter = Filter::Nearest;
+        for (double k : {-0.5, 0.5}) {
+          const EyeResult a = reprojectOne(color, depth, {}, rig, k, w - 2 * margin, plain);
+          const EyeResult b = reprojectOne(color, depth, {}, rig, k, w - 2 * margin, nearest);
+          const EyeResult r = reprojectOne(color, depth, {}, rig, k, w - 2 * margin, reference);
+          int blended = 0;
+          for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w - 2 * margin; ++x) {
+              const float* pa = a.color.ptr<float>(y) + x * ch;
+              const float* pb = b.color.ptr<float>(y) + x * ch;
+              const float id = pb[ch - 1];
+              blended += pa[ch - 1] != 1.f && pa[ch - 1] != 100.f && pa[ch - 1] != 0.f;
+              ASSERT_TRUE(id == 0.f || id == 1.f || id == 100.f) << ch << " " << int(f) << " k=" << k << " x=" << x << ": " << id;
+              ASSERT_EQ(id, r.color.ptr<float>(y)[x * ch + ch - 1]) << "the Nearest filter's pixel, x=" << x;
+              for (int c = 0; c + 1 < ch; ++c) ASSERT_EQ(pb[c], pa[c]) << "other channels filtered as before";
+            }
+          EXPECT_GT(blended, 0) << "without nearestChannels the filter blends the ids at the box's edges";
+          EXPECT_TRUE(test::bitIdentical(a.depth, b.depth));
+        }
+      }
+    }
+  }
+  ReprojectSettings bad;
+  bad.nearestChannels = {5};
+  cv::Mat five(2, 16, CV_32FC(5));
+  std::fill_n(five.ptr<float>(), five.total() * 5, 1.f);
+  EXPECT_THROW(reprojectOne(five, test::constantDepth(16, 2, 5), {}, rig, 0.5, 0, bad), std::invalid_argument);
+}
+
 TEST(Reproject, MinZClampEngagesExactlyBelowZMin) {
   StereoRig rig = rigFor(30, 10);
   rig.zMin = 3;
