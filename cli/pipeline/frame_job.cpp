@@ -39,6 +39,18 @@ const char* layoutName(Layout l) {
   return "?";
 }
 
+// The integer AOVs among a frame's channels: the object id `s3d render` writes ("id", or a
+// layer's "<layer>.id"). The reprojector copies them from the nearest source pixel, since a
+// filter would blend two objects' ids at their edge into an id that neither has.
+std::vector<int> integerChannels(const std::vector<std::string>& names) {
+  std::vector<int> out;
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    const std::string& n = names[c];
+    if (n == "id" || (n.size() > 3 && n.compare(n.size() - 3, 3, ".id") == 0)) out.push_back(int(c));
+  }
+  return out;
+}
+
 ImageToWrite eyeImage(const ConvertedFrame& f, size_t eye, bool withDepth) {
   ImageToWrite img;
   img.pixels = f.eyes[eye].color;
@@ -92,10 +104,12 @@ void reprojectFrame(ConvertedFrame& f, const StereoOptions& opts, const Reprojec
                           f.colorFile, f.frame);
   if (f.autoConvergence && !f.autoConvergence->disparity)
     f.rig.rig.convergence = f.autoConvergence->value;
+  ReprojectSettings frameSettings = settings;
+  frameSettings.nearestChannels = integerChannels(f.input.colorChannels);
   const auto start = Clock::now();
   f.stats = {};
   reproject(f.eyes, f.input.color, f.input.depth, f.rig.encoding, f.rig.rig, f.rig.eyes,
-            f.rig.outWidth, settings, settings.stats ? &f.stats : nullptr);
+            f.rig.outWidth, frameSettings, settings.stats ? &f.stats : nullptr);
   f.windowMasks.clear();
   if (settings.diagnostics)
     for (const EyeResult& eye : f.eyes) f.windowMasks.push_back(windowViolationMask(eye.parallaxPx));
