@@ -87,6 +87,7 @@ void reprojectLayered(std::vector<EyeResult>& eyes, LayeredScratch& s, const cv:
   reproject(eyes, s.opaque, depth, enc, rig, views, outWidth, settings, stats);
   ReprojectSettings layerSettings = settings;
   layerSettings.diagnostics = layerSettings.stats = false;
+  layerSettings.nearestChannels.clear();  // the layer is color and alpha only
   reproject(s.layerEyes, s.layer, s.layerDepth, enc, rig, views, outWidth, layerSettings);
   // Per eye: the layer over the opaque surfaces, and the layer's own channels.
   for (std::size_t e = 0; e < eyes.size(); ++e) {
