@@ -41,6 +41,7 @@ struct RenderOptions {
   FrameSettings frame;
   bool stereo = false;
   PostCut stereoAt = PostCut::Display;
+  StageTranslucency translucent = StageTranslucency::Auto;
   bool quiet = false;
   bool explain = false;
   std::string lightmapCache;  // empty = the user's cache folder; "none" = no cache
@@ -137,6 +138,9 @@ int runRender(const RenderOptions& o) {
   setupOptions.shadowDistanceM = o.shadowDistanceM;
   setupOptions.noPost = o.noPost;
   setupOptions.quiet = o.quiet;
+  if (o.translucent == StageTranslucency::Layered && (!o.stereo || o.stereoAt != PostCut::Hdr))
+    throw OptionError("--translucent layered needs --stereo --stereo-at hdr (the layer is reprojected before the post "
+                      "chain mixes it with the rest)");
   FrameSettings base = o.frame;
   if (o.stereo) base.cut = o.stereoAt;
   const std::unique_ptr<RenderSetup> setup = prepareRender(scene, meshes, base, setupOptions);
@@ -155,7 +159,7 @@ int runRender(const RenderOptions& o) {
     double stereoMs = 0;
     if (o.stereo) {
       stereoMs = writeSynthesizedEyes(dir / "synth", rf, centerRadiance, scene, synth);
-      runStereoStage(stage, rf, scene, settings);
+      runStereoStage(stage, rf, scene, settings, o.translucent);
       writeFinishedEyes(dir / "synth", stage, frame);
     }
     if (!o.quiet) {
@@ -193,6 +197,10 @@ Command addRenderCommand(CLI::App& root) {
   addEnumOption(*app, "--stereo-at", o->stereoAt, cuts,
                 "Where the stereo stage sits in the post chain: hdr (each eye runs the whole chain), after-motion-blur, "
                 "after-bloom, before-mlaa or display (the finished center is reprojected; default, the talk's)");
+  addEnumOption(*app, "--translucent", o->translucent,
+                {{"auto", StageTranslucency::Auto}, {"flat", StageTranslucency::Flat}, {"layered", StageTranslucency::Layered}},
+                "Translucent surfaces in the stereo stage: layered (each with its own depth; --stereo-at hdr only), flat "
+                "(the blend moves with the opaque depth, the talk's); default auto: layered at hdr, else flat");
   std::vector<std::pair<std::string, HdrFormat>> formats;
   for (HdrFormat h : allHdrFormats()) formats.emplace_back(std::string(hdrFormatName(h)), h);
   addEnumOption(*app, "--hdr-format", f.format, formats, "Render target format (default 16f)");

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "cli/pipeline/render_output.h"
+#include "cli/pipeline/stereo_options.h"
 
 namespace s3d::cli {
 namespace {
@@ -74,7 +75,64 @@ void runStereoStage(StereoStage& st, const PostImage& cut, std::span<const Stere
   st.postMs = msSince(t);
 }
 
-void runStereoStage(StereoStage& st, const RenderedFrame& f, const Scene& scene, const FrameSettings& settings) {
+namespace {
+
+// The layered stage at hdr: the buffer with the layer taken out and the layer (in buffer units)
+// reprojected each with its own depth (reprojectLayered, the velocity going with the opaque
+// surfaces), blended per eye, then each eye's whole chain.
+void runLayeredHdrStage(StereoStage& st, const RenderedFrame& f, const Scene& scene, const FrameSettings& settings) {
+  const Camera& cam = f.pose.camera;
+  auto t = Clock::now();
+  const TranslucentLayer& layer = f.center.translucent;
+  const bool velocity = !f.cut.velocity.empty();
+  cv::Mat scaled;
+  layer.rgba.convertTo(scaled, CV_32F);
+  const float s = float(f.exposure.preExposure);
+  scaled.forEach<cv::Vec4f>([s](cv::Vec4f& p, const int*) { p[0] *= s, p[1] *= s, p[2] *= s; });
+  std::vector<cv::Mat> planes = {f.cut.pixels};
+  if (velocity) planes.push_back(f.cut.velocity);
+  planes.push_back(scaled);
+  planes.push_back(layer.depth);
+  cv::merge(planes, st.layeredSource);
+  const int v = velocity ? 2 : 0;
+  TranslucentChannels ch;
+  ch.baseR = 0, ch.baseG = 1, ch.baseB = 2;
+  ch.r = 3 + v, ch.g = 4 + v, ch.b = 5 + v, ch.a = 6 + v, ch.z = 7 + v;
+  reprojectLayered(st.reprojected, st.layeredScratch, st.layeredSource, ch, f.center.gbuffer.depth, DepthEncoding{},
+                   stereoRigOf(cam, scene.stereo), kEyes, cam.width, ReprojectSettings{}, nullptr);
+  for (std::size_t e = 0; e < 2; ++e) {
+    PostImage& img = st.images[e];
+    const cv::Mat& eye = st.reprojected[e].color;
+    if (img.pixels.data == eye.data) img.pixels.release();
+    img.pixels.create(eye.size(), CV_32FC3);
+    cv::Mat outs[2] = {img.pixels, cv::Mat()};
+    if (velocity) {
+      img.velocity.create(eye.size(), CV_32FC2);
+      outs[1] = img.velocity;
+      const int fromTo[] = {0, 0, 1, 1, 2, 2, 3, 3, 4, 4};
+      cv::mixChannels(&eye, 1, outs, 2, fromTo, 5);
+    } else {
+      img.velocity.release();
+      const int fromTo[] = {0, 0, 1, 1, 2, 2};
+      cv::mixChannels(&eye, 1, outs, 1, fromTo, 3);
+    }
+  }
+  st.reprojectMs = f.cut.handOverMs + msSince(t);
+  t = Clock::now();
+  for (std::size_t e = 0; e < 2; ++e)
+    runPostFrom(PostCut::Hdr, st.images[e], st.post[e], f.exposure, scene, settings, st.times[e]);
+  st.postMs = msSince(t);
+}
+
+}  // namespace
+
+void runStereoStage(StereoStage& st, const RenderedFrame& f, const Scene& scene, const FrameSettings& settings,
+                    StageTranslucency translucency) {
+  if (translucency == StageTranslucency::Layered && settings.cut && *settings.cut != PostCut::Hdr)
+    throw OptionError(std::string("--translucent layered needs --stereo-at hdr (the layer is reprojected before the "
+                                  "post chain mixes it with the rest), not ") + postCutName(*settings.cut));
+  st.layered = f.center.translucent.any && settings.cut == PostCut::Hdr && translucency != StageTranslucency::Flat;
+  if (st.layered) return runLayeredHdrStage(st, f, scene, settings);
   const Camera& cam = f.pose.camera;
   const StereoCell cell{cv::Rect(0, 0, f.cut.pixels.cols, f.cut.pixels.rows), cv::Rect(0, 0, cam.width, cam.height),
                         f.center.gbuffer.depth, stereoRigOf(cam, scene.stereo)};

@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "cli/pipeline/translucent_layers.h"
 #include "render/frame/render_frame.h"
 #include "render/frame/split_screen.h"
 #include "render/scene/scene.h"
@@ -37,12 +38,23 @@ struct StereoStage {
   cv::Mat source;                      // the cut's pixels with the velocity beside them (hdr)
   double reprojectMs = 0;              // the reprojection (with the hand-over of the cut)
   double postMs = 0;                   // both eyes' post passes
+  bool layered = false;                // the last frame's translucent layer went its own way
+  LayeredScratch layeredScratch;
+  cv::Mat layeredSource;               // opaque + velocity + layer, for reprojectLayered
 };
+
+// How the stage treats a frame's translucent layer (RenderedFrame::center.translucent): flat,
+// the talk's (the blend moves with the opaque depth), or layered (the opaque surfaces and the
+// layer each reprojected with their own depth, blended per eye): at the hdr cut only, where
+// the chain has not yet mixed the layer with anything else. Auto: layered at hdr, else flat.
+enum class StageTranslucency { Auto, Flat, Layered };
 
 // Runs the stage on frame f, rendered with settings.cut set: f.cut at f.center's depth. The
 // eyes' post passes read settings (the frame's) and write st.post. Throws std::invalid_argument
 // for a frame rendered without a cut.
-void runStereoStage(StereoStage& st, const RenderedFrame& f, const Scene& scene, const FrameSettings& settings);
+// Throws OptionError for StageTranslucency::Layered at another cut than hdr.
+void runStereoStage(StereoStage& st, const RenderedFrame& f, const Scene& scene, const FrameSettings& settings,
+                    StageTranslucency translucency = StageTranslucency::Auto);
 
 // The same for a split-screen frame (rendered with settings.cut): each viewport reprojected with
 // its own camera, depth and rig, composited per eye, and each eye's composite through the rest of

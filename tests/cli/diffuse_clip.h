@@ -2,6 +2,8 @@
 // A small diffuse, textured clip for the renderer's end-to-end tests: no view-dependent
 // effects, so a reprojected eye and a true eye must agree wherever both see a surface.
 
+#include <string>
+
 namespace s3d::test {
 
 // Ground, a far wall, boxes and spheres at 4-20 m, checker / stripes / noise textures.
@@ -30,5 +32,16 @@ inline constexpr const char* kDiffuseClip = R"({
      "transform": {"translate": [0.8, -3, 1]}}
   ]
 })";
+
+// The diffuse clip with a glass pane (opacity 0.3) 2.5 m in front of the camera, over the
+// middle of the view: a translucent layer for the stereo conversion.
+inline std::string withGlassPane(std::string clip) {
+  clip.replace(clip.find("\"materials\": ["), 14,
+               R"("materials": [{"name": "glass", "albedo": [0.3, 0.6, 0.8], "opacity": 0.3},)");
+  clip.replace(clip.find("\"instances\": ["), 14,
+               R"("instances": [{"name": "pane", "primitive": {"type": "box", "size": [2.2, 0.05, 1.6]}, "material": "glass",
+                   "transform": {"translate": [0.3, -5.5, 1.6]}},)");
+  return clip;
+}
 
 }  // namespace s3d::test

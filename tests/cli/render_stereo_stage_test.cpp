@@ -63,6 +63,27 @@ TEST_F(RenderStereoStage, ExplainShowsTheStageWhereItSits) {
   EXPECT_NE(r.out.find("true eyes' post"), std::string::npos) << r.out;
 }
 
+TEST_F(RenderStereoStage, ALayeredTranslucentStageAtHdrIsNearerTheTrueFinishedEyesThanFlat) {
+  std::ofstream(dir_ / "glass.json") << withGlassPane(kDiffuseClip);
+  double db[2][2] = {};
+  for (int layered = 0; layered < 2; ++layered) {
+    const fs::path out = dir_ / (layered ? "layered" : "flat");
+    const RunResult r = runS3d("render " + q(dir_ / "glass.json") + " -o " + q(out) +
+                               " --width 160 --height 90 --post --truth --stereo --stereo-at hdr --quiet --translucent " +
+                               (layered ? "layered" : "flat"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    for (int e = 0; e < 2; ++e) {
+      const std::string name = std::string(e ? "right" : "left") + ".0000.png";
+      db[layered][e] = psnr(readImage((out / "synth" / name).string(), 0).pixels, readImage((out / name).string(), 0).pixels);
+    }
+  }
+  for (int e = 0; e < 2; ++e) EXPECT_GT(db[1][e], db[0][e] + 1) << "eye " << e << ": layered " << db[1][e] << " dB, flat " << db[0][e];
+  const RunResult bad = runS3d(render(dir_ / "bad", "display", "--translucent layered"));
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.err.find("--stereo-at hdr"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
 TEST_F(RenderStereoStage, AnUnknownCutIsRefusedNamingIt) {
   const RunResult r = runS3d(render(dir_ / "out", "after-grade"));
   EXPECT_NE(r.exitCode, 0);

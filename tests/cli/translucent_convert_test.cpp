@@ -16,14 +16,8 @@ class TranslucentConvert : public CliTest {
  protected:
   void SetUp() override {
     CliTest::SetUp();
-    std::string clip = kDiffuseClip;
-    clip.replace(clip.find("\"materials\": ["), 14,
-                 R"("materials": [{"name": "glass", "albedo": [0.3, 0.6, 0.8], "opacity": 0.3},)");
-    clip.replace(clip.find("\"instances\": ["), 14,
-                 R"("instances": [{"name": "pane", "primitive": {"type": "box", "size": [2.2, 0.05, 1.6]}, "material": "glass",
-                     "transform": {"translate": [0.3, -5.5, 1.6]}},)");
     fs::create_directories(dir_);
-    std::ofstream(dir_ / "glass.json") << clip;
+    std::ofstream(dir_ / "glass.json") << withGlassPane(kDiffuseClip);
   }
 };
 
