@@ -1,3 +1,4 @@
+#include <cmath>
 #include "cli_test_support.h"
 
 #include <sys/wait.h>
@@ -96,6 +97,11 @@ void writeExrFrame(const fs::path& path, const TestFrame& f,
   img.depth = f.depth;
   img.attributes = attributes;
   writeImage(path.string(), img, 0, PixelType::Float);
+}
+
+double psnr(const cv::Mat& a, const cv::Mat& b) {
+  const double mse = cv::norm(a, b, cv::NORM_L2SQR) / double(a.total() * a.channels());
+  return 10 * std::log10(1 / std::max(mse, 1e-12));
 }
 
 }  // namespace s3d::test

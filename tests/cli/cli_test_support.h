@@ -54,6 +54,9 @@ TestFrame makeFrame(int width, int height, float z, float boxZ = 0);
 void writeExrFrame(const fs::path& path, const TestFrame& f,
                    const std::vector<std::pair<std::string, std::string>>& attributes = {});
 
+// PSNR (dB) of two images as readImage gives 8-bit files (codes / 255, peak 1).
+double psnr(const cv::Mat& a, const cv::Mat& b);
+
 // The rig flags that suit makeFrame's depths.
 inline const std::string kRigFlags = " --fov 60 --interaxial 0.1 --convergence 8";
 

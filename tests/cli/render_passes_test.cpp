@@ -76,12 +76,6 @@ TEST_F(RenderPasses, ABadLutFileNamesTheFileAndLine) {
   EXPECT_NE(r.err.find("expected 8 entries, got 1"), std::string::npos) << r.err;
 }
 
-// PSNR (dB) of two 8-bit images as readImage gives them (codes / 255).
-double psnr(const cv::Mat& a, const cv::Mat& b) {
-  const double mse = cv::norm(a, b, cv::NORM_L2SQR) / double(a.total() * a.channels());
-  return 10 * std::log10(1 / std::max(mse, 1e-12));
-}
-
 const char* kThreeViewports = R"("viewports": [{"type": "chase", "target": "car", "distance": 5, "height": 2, "lookAhead": 8},
                                           {"type": "fixed", "position": [0, -8, 3], "lookAt": [0, 5, 0]},
                                           {"type": "fixed", "position": [8, -8, 3], "lookAt": [0, 5, 0]}])";

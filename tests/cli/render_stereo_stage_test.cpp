@@ -27,12 +27,6 @@ class RenderStereoStage : public CliTest {
   fs::path clip_;
 };
 
-// PSNR (dB) of two 8-bit images as readImage gives them (codes / 255).
-double psnr(const cv::Mat& a, const cv::Mat& b) {
-  const double mse = cv::norm(a, b, cv::NORM_L2SQR) / double(a.total() * a.channels());
-  return 10 * std::log10(1 / std::max(mse, 1e-12));
-}
-
 TEST_F(RenderStereoStage, EveryCutWritesFinishedEyesThatMatchTheTrueFinishedEyes) {
   for (const char* cut : {"hdr", "after-motion-blur", "after-bloom", "before-mlaa", "display"}) {
     const fs::path out = dir_ / cut;

@@ -7,6 +7,7 @@
 
 #include "render/frame/render_frame.h"
 #include "render/hdr/tonemap.h"
+#include "image_diff.h"
 #include "small_clip.h"
 
 namespace s3d {
@@ -135,11 +136,7 @@ TEST(Passes, WithoutPostEffectsTheDisplayIsThePlainToneMapOfTheShownBuffer) {
   const cv::Mat shown = f.center.buffer.colRange(8, 8 + f.pose.camera.width);
   const cv::Mat plain = toDisplaySrgb8(shown, f.exposure.bufferExposure);
   ASSERT_EQ(f.post.result.display.size(), plain.size());
-  cv::Mat diff;
-  cv::absdiff(f.post.result.display, plain, diff);
-  double worst = 0;
-  cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
-  EXPECT_LE(worst, 1) << "the chain's tone map (a table for the sRGB transfer) is within one 8-bit step of the plain one";
+  EXPECT_LE(testing::maxAbsDiff(f.post.result.display, plain), 1) << "the chain's tone map (a table for the sRGB transfer) is within one 8-bit step of the plain one";
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "render/frame/render_frame.h"
 #include "render/hdr/tonemap.h"
+#include "image_diff.h"
 #include "small_clip.h"
 
 namespace s3d {
@@ -17,13 +18,7 @@ const char* kScene =
     R"({"name": "box", "primitive": {"type": "box", "size": [2, 2, 3]}, "material": "m", "transform": {"translate": [3, 0, 1.5]}},)"
     R"({"name": "car", "primitive": {"type": "car"}, "material": "m", "animation": {"follow": "loop", "speed": 10}})";
 
-double maxAbsDiff(const cv::Mat& a, const cv::Mat& b) {
-  cv::Mat d;
-  cv::absdiff(a, b, d);
-  double worst = 0;
-  cv::minMaxLoc(d.reshape(1), nullptr, &worst);
-  return worst;
-}
+using testing::maxAbsDiff;
 
 TEST(PostCut, NamesParseBackAndAnUnknownNameIsNone) {
   for (PostCut c : allPostCuts()) EXPECT_EQ(parsePostCut(postCutName(c)), c);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "render/hdr/tonemap.h"
+#include "image_diff.h"
 #include "small_clip.h"
 
 namespace s3d {
@@ -17,13 +18,7 @@ const char* kInstances = R"({"name": "ground", "primitive": {"type": "plane", "s
 const char* kViewports = R"("stereo": {"interaxial": 0.3, "convergence": 8}, "viewports": [{"type": "chase", "target": "car", "distance": 6, "height": 2, "lookAhead": 10},
   {"type": "fixed", "position": [0, -12, 6], "lookAt": [0, 0, 0]}, {"type": "fixed", "position": [10, -10, 5], "lookAt": [0, 0, 0]}])";
 
-double maxAbsDiff(const cv::Mat& a, const cv::Mat& b) {
-  cv::Mat d;
-  cv::absdiff(a, b, d);
-  double worst = 0;
-  cv::minMaxLoc(d.reshape(1), nullptr, &worst);
-  return worst;
-}
+using testing::maxAbsDiff;
 
 TEST(SplitScreen, AThreeViewportScreenLeavesTheFourthQuadrantBlack) {
   const Scene s = testing::smallClip(kInstances, kViewports);
