@@ -1,8 +1,10 @@
 // s3d report: error against run time. Renders a clip with its true eyes and sweeps the
 // settings (raster filter, hole fill including OpenCV inpainting, clamps, the center view's
-// HDR format, threads) one axis at a time; per setting the time per frame and the error of
-// the synthesized eyes per pixel class. Writes DIR/report.md, DIR/report.csv and
-// DIR/report.png (error against time, the Pareto front marked, the default ringed).
+// HDR format, threads, and the stereo stage's cut of the post chain) one axis at a time; per
+// setting the time per frame and the error of the synthesized eyes per pixel class. Writes
+// DIR/report.md, DIR/report.csv and DIR/report.png (error against time, the Pareto front
+// marked, the default ringed); with the finished-eye axis (stereo_at) its own block as well:
+// DIR/report_finished_eyes.csv and DIR/report_finished_eyes.png, and its table in report.md.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -22,6 +24,7 @@
 #include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "io/sequence.h"
+#include "render/frame/passes.h"
 #include "render/probe/probe_cache.h"
 #include "render/scene/clip_parser.h"
 
@@ -55,15 +58,82 @@ std::vector<int> folderFrames(const ReportOptions& o) {
   return frames;
 }
 
+// Whether the clip's post chain runs any effect (the tone map always runs): where it runs none,
+// the stereo stage's cuts differ only in where the tone map sits, not what the axis measures.
+bool postEffectsRun(const Scene& scene, const FrameSettings& settings) {
+  const PassPlan plan = planPasses(scene, settings);
+  return plan.runs(Pass::MotionBlur) || plan.runs(Pass::Bloom) || plan.runs(Pass::ColorGrade) || plan.runs(Pass::Mlaa);
+}
+
+// What report.md says above the finished eyes' table: what they are, and what the time holds.
+const char* kFinishedEyesText =
+    "## Finished eyes: the stereo stage at each cut of the post chain (axis stereo_at)\n\n"
+    "What `s3d render --stereo --stereo-at CUT` makes: the center's post-chain image at the cut is reprojected "
+    "into both eyes, and each eye runs the rest of the chain. Error: these finished 8-bit eyes against the true "
+    "eyes, each rendered and run through its own post chain at the center's exposure (display-referred, "
+    "codes / 255), on all pixels and per pixel class (the classes of a reprojection of the same center view with "
+    "diagnostics: they depend on the depth and the rig, not on the cut). Time (stage ms): the stage alone, the "
+    "reprojection at the cut with the cut's hand-over (reproject ms) plus both eyes' rest of the post chain "
+    "(eyes' post ms), the fastest of 3 runs, median over the frames. Not in it, and the same for every cut: the "
+    "center view's render (render ms of the default above) and its own whole post chain. These rows measure "
+    "other images and other times than the table above, so they have a Pareto front of their own.\n\n";
+
+// One block of settings measured alike: its Pareto front marked in `results`, its table and plot.
+struct Block {
+  std::string table;      // Markdown
+  std::string frontLine;  // whether the block's default is on its front
+};
+
+Block reportBlock(std::vector<SettingResult>& results, Measured measured, const ReportOptions& o,
+                  const std::filesystem::path& dir, const std::string& fileStem, const std::string& title,
+                  const std::string& xLabel, const std::string& yLabel, int plotFrame) {
+  std::vector<size_t> rows;
+  std::vector<double> times, psnr;
+  for (size_t i = 0; i < results.size(); ++i)
+    if (measuredOf(results[i].setting) == measured) {
+      rows.push_back(i);
+      times.push_back(results[i].totalMs());
+      psnr.push_back(results[i].errors[static_cast<int>(ErrorClass::All)].psnrDb);
+    }
+  const std::vector<bool> front = paretoFront(times, psnr, {o.tieTimePercent / 100, o.tiePsnrDb});
+  std::vector<PlotPoint> points;
+  std::string defaultLabel;
+  bool defaultOnFront = false;
+  for (size_t k = 0; k < rows.size(); ++k) {
+    SettingResult& r = results[rows[k]];
+    r.onFront = front[k];
+    const bool isDefault = isBlockDefault(r.setting);
+    if (isDefault) {
+      defaultLabel = settingLabel(r.setting);
+      defaultOnFront = front[k];
+    }
+    points.push_back({settingLabel(r.setting), times[k], psnr[k], front[k], isDefault});
+  }
+  Block b{markdownTable(results, measured), {}};
+  char ties[96];
+  std::snprintf(ties, sizeof ties, " (ties: times within %g%%, PSNR within %g dB)\n", o.tieTimePercent, o.tiePsnrDb);
+  b.frontLine = measured == Measured::Conversion
+                    ? std::string("the default setting is ") + (defaultOnFront ? "on" : "NOT on") + " the Pareto front" + ties
+                    : "the default cut (" + defaultLabel + ") is " + (defaultOnFront ? "on" : "NOT on") +
+                          " the finished eyes' Pareto front" + ties;
+  writeTextFile((dir / (fileStem + ".csv")).string(), csvTable(results, measured));
+  ImageToWrite plot;
+  plot.pixels = errorTimePlot(points, title, xLabel, yLabel);
+  plot.transfer = Transfer::SRGB;
+  writeImage((dir / (fileStem + ".png")).string(), plot, plotFrame, PixelType::UInt8);
+  return b;
+}
+
 int runReport(const ReportOptions& o) {
   const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
   const bool folder = std::filesystem::is_directory(o.clip);
   std::vector<std::string> axes = o.axes;
-  if (folder && !o.axesGiven)  // the frames are stored already: no render axes
-    for (const char* a : {"hdr_format", "probe_lookup", "shadow_mask"}) std::erase(axes, a);
+  if (folder && !o.axesGiven)  // the frames are stored already: no render axes, no post chain
+    for (const char* a : {"hdr_format", "probe_lookup", "shadow_mask", "stereo_at"}) std::erase(axes, a);
   const std::vector<SweepSetting> settings = sweepSettings(axes, cores);
   std::vector<int> frames;
   std::vector<SettingResult> results;
+  std::string notes;  // axes asked for that the clip has nothing to measure with
   auto progress = [&](int done, int total) {
     if (o.quiet) return;
     std::printf("\r  frame %d of %d", done, total);
@@ -77,15 +147,6 @@ int runReport(const ReportOptions& o) {
     const Scene scene = loadClip(o.clip);
     frames = clipFrames(o.framesText, scene, o.clip);
     const SceneMeshes meshes = buildMeshes(scene);
-    // What the scene does not have is not swept.
-    const bool dynamic = std::any_of(scene.instances.begin(), scene.instances.end(),
-                                     [](const SceneInstance& i) { return i.dynamic; });
-    std::vector<SweepSetting> used;
-    for (const SweepSetting& s : settings) {
-      if (s.axis == "probe_lookup" && !scene.probes.enabled) continue;
-      if (s.axis == "shadow_mask" && !dynamic) continue;
-      used.push_back(s);
-    }
     // The frames as s3d render makes them: shadows on, the probes and the lightmap from their caches.
     FrameSettings base = o.frame;
     base.shadows = base.staticShadows = base.lightmaps = true;
@@ -93,42 +154,52 @@ int runReport(const ReportOptions& o) {
     setupOptions.probeCache = defaultProbeCacheDir().string();
     setupOptions.quiet = o.quiet;
     const std::unique_ptr<RenderSetup> setup = prepareRender(scene, meshes, base, setupOptions);
+    // What the scene does not have is not swept.
+    const bool dynamic = std::any_of(scene.instances.begin(), scene.instances.end(),
+                                     [](const SceneInstance& i) { return i.dynamic; });
+    const bool post = postEffectsRun(scene, setup->settings);
+    if (!post && std::find(axes.begin(), axes.end(), "stereo_at") != axes.end())
+      notes += "stereo_at: not swept, the clip's post chain runs no effect (its `effects` key turns on none of bloom, "
+               "grade, MLAA, motion blur of dynamic objects)\n";
+    std::vector<SweepSetting> used;
+    for (const SweepSetting& s : settings) {
+      if (s.axis == "probe_lookup" && !scene.probes.enabled) continue;
+      if (s.axis == "shadow_mask" && !dynamic) continue;
+      if (s.axis == "stereo_at" && !post) continue;
+      used.push_back(s);
+    }
     if (!o.quiet) std::printf("report: %zu settings over %zu frames of %s\n", used.size(), frames.size(), o.clip.c_str());
     results = measureSweep(scene, meshes, frames, setup->settings, &setup->lighting, used, progress);
   }
   if (!o.quiet) std::printf("\n");
 
-  std::vector<double> times, psnr;
-  for (const SettingResult& r : results) {
-    times.push_back(r.totalMs());
-    psnr.push_back(r.errors[static_cast<int>(ErrorClass::All)].psnrDb);
-  }
-  const std::vector<bool> front = paretoFront(times, psnr, {o.tieTimePercent / 100, o.tiePsnrDb});
-  std::vector<PlotPoint> points;
-  for (size_t i = 0; i < results.size(); ++i) {
-    results[i].onFront = front[i];
-    points.push_back({settingLabel(results[i].setting), times[i], psnr[i], front[i], i == 0});
-  }
-
   const std::filesystem::path dir(o.outputDir);
-  const std::string md = markdownTable(results);
+  const std::string name = std::filesystem::path(o.clip).filename().string() + ", " + std::to_string(frames.size()) +
+                           " frame" + (frames.size() == 1 ? "" : "s");
+  const Block conversion =
+      reportBlock(results, Measured::Conversion, o, dir, "report", name + ": error against run time",
+                  folder ? "time per frame, ms (both eyes from the stored center view)"
+                         : "time per frame, ms (center view + both eyes)",
+                  "PSNR of both eyes vs the true renders, dB (display)", frames.back());
+  std::string md = conversion.table + "\n" + conversion.frontLine;
+  const bool finished = std::any_of(results.begin(), results.end(), [](const SettingResult& r) {
+    return measuredOf(r.setting) == Measured::FinishedEyes;
+  });
+  if (finished) {
+    const Block b = reportBlock(results, Measured::FinishedEyes, o, dir, "report_finished_eyes",
+                                name + ": finished eyes against the stereo stage's time",
+                                "stereo stage per frame, ms (reprojection at the cut + both eyes' rest of the post chain)",
+                                "PSNR of the finished eyes vs the true finished eyes, dB (8-bit display)", frames.back());
+    md += std::string("\n") + kFinishedEyesText + b.table + "\n" + b.frontLine;
+  }
+  if (!notes.empty()) md += "\n" + notes;
   writeTextFile((dir / "report.md").string(), md);
-  writeTextFile((dir / "report.csv").string(), csvTable(results));
-  ImageToWrite plot;
-  const std::string title = std::filesystem::path(o.clip).filename().string() + ", " + std::to_string(frames.size()) +
-                            " frame" + (frames.size() == 1 ? "" : "s") + ": error against run time";
-  plot.pixels = errorTimePlot(points, title,
-                              folder ? "time per frame, ms (both eyes from the stored center view)"
-                                     : "time per frame, ms (center view + both eyes)",
-                              "PSNR of both eyes vs the true renders, dB (display)");
-  plot.transfer = Transfer::SRGB;
-  writeImage((dir / "report.png").string(), plot, frames.back(), PixelType::UInt8);
 
   std::printf("%s", md.c_str());
-  std::printf("the default setting is %s the Pareto front (ties: times within %g%%, PSNR within %g dB)\n",
-              front[0] ? "on" : "NOT on", o.tieTimePercent, o.tiePsnrDb);
-  std::printf("wrote %s, %s, %s\n", (dir / "report.md").c_str(), (dir / "report.csv").c_str(),
-              (dir / "report.png").c_str());
+  std::printf("wrote %s, %s, %s", (dir / "report.md").c_str(), (dir / "report.csv").c_str(), (dir / "report.png").c_str());
+  if (finished)
+    std::printf(", %s, %s", (dir / "report_finished_eyes.csv").c_str(), (dir / "report_finished_eyes.png").c_str());
+  std::printf("\n");
   return 0;
 }
 
@@ -150,7 +221,8 @@ Command addReportCommand(CLI::App& root) {
   addClipFrameOptions(*app, o->framesText, f);
   std::string axesHelp = "Axes to sweep, comma-separated (default all:";
   for (const std::string& a : sweepAxes()) axesHelp += " " + a;
-  app->add_option("--axes", o->axes, axesHelp + "; a folder: all but hdr_format)")
+  app->add_option("--axes", o->axes,
+                  axesHelp + "; a folder: all but the render axes hdr_format, probe_lookup, shadow_mask and stereo_at)")
       ->delimiter(',')
       ->check(CLI::IsMember(sweepAxes()))
       ->each([o](const std::string&) { o->axesGiven = true; });

@@ -1,6 +1,7 @@
 #include "cli/report/measure.h"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "cli/pipeline/compare_input.h"
 #include "cli/pipeline/render_output.h"
 #include "cli/pipeline/stereo_options.h"
+#include "cli/pipeline/stereo_stage.h"
 #include "cli/report/inpaint_holes.h"
 #include "io/image_io.h"
 #include "io/sequence.h"
@@ -105,6 +107,7 @@ struct SweepFrame {
   int outWidth = 0;
   double exposure = 1;
   std::array<cv::Mat, 2> truth;
+  std::array<cv::Mat, 2> finishedTruth;  // the true eyes after their own post chains (codes / 255), when measured
   std::array<std::optional<std::array<cv::Mat, 2>>, 2> classes;  // per rig (clamps off, on)
 };
 
@@ -158,6 +161,59 @@ double measureSetting(SweepFrame& f, const cv::Mat& color, const cv::Mat& refere
   return best;
 }
 
+// An 8-bit display image (CV_8UC3) on the display scale of s3d compare: codes / 255.
+cv::Mat displayCodes(const cv::Mat& srgb8) {
+  cv::Mat out;
+  srgb8.convertTo(out, CV_32FC3, 1.0 / 255);
+  return out;
+}
+
+// The finished eyes of the stereo stage as setting s makes them: how `s3d render --stereo`
+// runs it, with s's finished-eye axes. Today the cut is the one.
+FrameSettings finishedEyesOf(const FrameSettings& frame, const SweepSetting& s) {
+  FrameSettings out = frame;
+  out.cut = s.stereoAt;
+  return out;
+}
+
+struct StageTimes {
+  double reprojectMs = 0, eyesPostMs = 0;
+};
+
+// Runs the center's post chain of `center` (rendered from the exposure history `before` with
+// `frame`) with s's cut, then the stereo stage on it, timed (the fastest of kConvertRuns), and
+// adds the error of both finished eyes per class against the truth's finished eyes to `sums`.
+StageTimes measureFinishedEyes(SweepFrame& f, RenderedFrame& center, const AdaptationState& before,
+                               const FrameSettings& frame, const RenderedFrame& truth, const cv::Mat& referenceColor,
+                               const Scene& scene, const SceneMeshes& meshes, const SweepSetting& s,
+                               std::array<ErrorSums, kErrorClassCount>& sums, StereoStage& stage,
+                               std::vector<EyeResult>& scratch) {
+  const FrameSettings settings = finishedEyesOf(frame, s);
+  StageTimes best;
+  {
+    const auto limit = limitThreads(threadsOf(s));
+    AdaptationState adaptation = before;  // the same exposure as the render: the history it started from
+    runPostPasses(center, scene, meshes, settings, adaptation);
+    for (int run = 0; run < kConvertRuns; ++run) {
+      runStereoStage(stage, center, scene, settings);
+      if (run == 0 || stage.reprojectMs + stage.postMs < best.reprojectMs + best.eyesPostMs)
+        best = {stage.reprojectMs, stage.postMs};
+    }
+  }
+  const std::array<const ViewPost*, 2> truePost = {&truth.leftPost, &truth.rightPost};
+  for (int e = 0; e < 2; ++e)
+    if (f.finishedTruth[e].empty()) f.finishedTruth[e] = displayCodes(truePost[e]->result.display);
+  const auto& cls = classesOf(f, referenceColor, s.clamps, scratch);
+  for (int e = 0; e < 2; ++e) {
+    const cv::Mat eye = displayCodes(stage.post[e].result.display);
+    assert(eye.size() == f.finishedTruth[e].size());  // both the output size
+    const ErrorMaps maps = errorMaps(eye, f.finishedTruth[e], 1);
+    for (const auto& [c, mask] : errorClassMasks(cls[e], cv::Mat()))
+      sums[static_cast<int>(c)].add(summarizeErrors(maps, mask));
+  }
+  return best;
+}
+
 }  // namespace
 
 std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& meshes, const std::vector<int>& frames,
@@ -190,13 +246,17 @@ std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& m
     for (size_t c = 0; c < configs.size(); ++c)
       if (configs[c]->frame.truth && sameLighting(configs[c]->setting, settings[i])) truthOf[i] = c;
 
-  std::vector<std::vector<double>> convertMs(settings.size());
+  std::vector<std::vector<double>> convertMs(settings.size()), reprojectMs(settings.size()), eyesPostMs(settings.size());
   std::vector<std::array<ErrorSums, kErrorClassCount>> sums(settings.size());
   std::vector<EyeResult> eyes, scratch;
+  StereoStage stage;
+  std::vector<AdaptationState> adaptationBefore(configs.size());  // each configuration's, before this frame
   int done = 0;
   for (int frame : frames) {
-    for (auto& cfg : configs) {
+    for (size_t c = 0; c < configs.size(); ++c) {
+      RenderConfig* cfg = configs[c].get();
       const auto limit = limitThreads(threadsOf(cfg->setting));
+      adaptationBefore[c] = cfg->adaptation;
       renderFrame(cfg->rendered, scene, meshes, frame, cfg->frame, cfg->adaptation, lighting);
       const ViewTimes& t = cfg->rendered.center.times;
       cfg->rasterShadeMs.push_back(t.rasterMs + t.shadowMs + t.shadeMs);
@@ -211,20 +271,32 @@ std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& m
     std::vector<std::unique_ptr<SweepFrame>> perTruth(configs.size());
     for (size_t i = 0; i < settings.size(); ++i) {
       const size_t tc = truthOf[i];
-      if (!perTruth[tc]) {
-        const RenderedFrame& tr = configs[tc]->rendered;
-        auto f = std::make_unique<SweepFrame>();
-        f->frame = frame;
-        f->depth = ref.center.gbuffer.depth;
-        f->rig = stereoRigOf(ref.pose.camera, scene.stereo);
-        f->outWidth = ref.pose.camera.width;
-        f->exposure = ref.exposure.exposure;
-        f->truth = {displayScale(sceneRadianceRgba(*tr.left, tr.exposure.preExposure), f->exposure, frame),
-                    displayScale(sceneRadianceRgba(*tr.right, tr.exposure.preExposure), f->exposure, frame)};
-        perTruth[tc] = std::move(f);
-      }
-      convertMs[i].push_back(
-          measureSetting(*perTruth[tc], colors[configOf[i]], colors[tc], settings[i], sums[i], eyes, scratch));
+      if (perTruth[tc]) continue;
+      const RenderedFrame& tr = configs[tc]->rendered;
+      auto f = std::make_unique<SweepFrame>();
+      f->frame = frame;
+      f->depth = ref.center.gbuffer.depth;
+      f->rig = stereoRigOf(ref.pose.camera, scene.stereo);
+      f->outWidth = ref.pose.camera.width;
+      f->exposure = ref.exposure.exposure;
+      f->truth = {displayScale(sceneRadianceRgba(*tr.left, tr.exposure.preExposure), f->exposure, frame),
+                  displayScale(sceneRadianceRgba(*tr.right, tr.exposure.preExposure), f->exposure, frame)};
+      perTruth[tc] = std::move(f);
+    }
+    for (size_t i = 0; i < settings.size(); ++i)
+      if (measuredOf(settings[i]) == Measured::Conversion)
+        convertMs[i].push_back(measureSetting(*perTruth[truthOf[i]], colors[configOf[i]], colors[truthOf[i]],
+                                              settings[i], sums[i], eyes, scratch));
+    // After every conversion of the frame: the finished eyes run the center's post chain again,
+    // in the configuration's own frame.
+    for (size_t i = 0; i < settings.size(); ++i) {
+      if (measuredOf(settings[i]) != Measured::FinishedEyes) continue;
+      const size_t c = configOf[i], tc = truthOf[i];
+      const StageTimes t =
+          measureFinishedEyes(*perTruth[tc], configs[c]->rendered, adaptationBefore[c], configs[c]->frame,
+                              configs[tc]->rendered, colors[tc], scene, meshes, settings[i], sums[i], stage, scratch);
+      reprojectMs[i].push_back(t.reprojectMs);
+      eyesPostMs[i].push_back(t.eyesPostMs);
     }
     if (progress) progress(++done, int(frames.size()));
   }
@@ -240,8 +312,13 @@ std::vector<SettingResult> measureSweep(const Scene& scene, const SceneMeshes& m
       if (configs[c]->setting.format == SweepSetting{}.format && configs[c]->setting.threads == settings[i].threads &&
           sameLighting(configs[c]->setting, settings[i]))
         shared = c;
-    out[i].renderMs = median(configs[shared]->rasterShadeMs) + median(configs[configOf[i]]->storeMs);
-    out[i].convertMs = median(convertMs[i]);
+    if (measuredOf(settings[i]) == Measured::FinishedEyes) {
+      out[i].reprojectMs = median(reprojectMs[i]);
+      out[i].eyesPostMs = median(eyesPostMs[i]);
+    } else {
+      out[i].renderMs = median(configs[shared]->rasterShadeMs) + median(configs[configOf[i]]->storeMs);
+      out[i].convertMs = median(convertMs[i]);
+    }
     for (int c = 0; c < kErrorClassCount; ++c) out[i].errors[c] = sums[i][c].pooled();
   }
   return out;
@@ -270,9 +347,14 @@ cv::Mat rgbaOf(const Frame& in, const std::string& file, int frame) {
 std::vector<SettingResult> measureSweepOnFiles(const std::string& dir, const std::vector<int>& frames,
                                                const std::vector<SweepSetting>& settings,
                                                const std::function<void(int, int)>& progress) {
-  for (const SweepSetting& s : settings)
+  for (const SweepSetting& s : settings) {
+    if (measuredOf(s) == Measured::FinishedEyes)
+      throw OptionError("--axes " + s.axis + ": setting " + settingLabel(s) +
+                        " measures the finished eyes of the post chain's stereo stage: it needs a clip to render, "
+                        "not the frames in " + dir);
     if (s.format != settings.front().format || !sameLighting(s, settings.front()))
       throw OptionError("setting " + settingLabel(s) + " changes the render: it needs a clip, not the frames in " + dir);
+  }
   std::vector<std::vector<double>> convertMs(settings.size());
   std::vector<std::array<ErrorSums, kErrorClassCount>> sums(settings.size());
   std::vector<EyeResult> eyes, scratch;

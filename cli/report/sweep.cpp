@@ -8,7 +8,7 @@ namespace s3d::cli {
 
 const std::vector<std::string>& sweepAxes() {
   static const std::vector<std::string> axes = {"filter", "fill", "clamps", "hdr_format", "threads", "probe_lookup",
-                                                  "shadow_mask"};
+                                                  "shadow_mask", "stereo_at"};
   return axes;
 }
 
@@ -54,6 +54,8 @@ std::vector<SweepSetting> sweepSettings(const std::vector<std::string>& axes, in
       add(axis, "pixel", [](SweepSetting& s) { s.probeLookup = ProbeLookup::Pixel; });
     } else if (axis == "shadow_mask") {
       add(axis, "full", [](SweepSetting& s) { s.fullResolutionMask = true; });
+    } else if (axis == "stereo_at") {
+      for (PostCut c : allPostCuts()) add(axis, postCutName(c), [c](SweepSetting& s) { s.stereoAt = c; });
     }
   }
   return out;
@@ -63,6 +65,15 @@ std::string settingLabel(const SweepSetting& s) {
   if (s.axis == "default") return "default";
   std::string label = s.axis;
   return label.append("=").append(s.value);
+}
+
+Measured measuredBy(const std::string& axis) {
+  return axis == "stereo_at" ? Measured::FinishedEyes : Measured::Conversion;
+}
+
+bool isBlockDefault(const SweepSetting& s) {
+  if (measuredOf(s) == Measured::Conversion) return s.axis == "default";
+  return s.stereoAt == SweepSetting{}.stereoAt;
 }
 
 bool sameLighting(const SweepSetting& a, const SweepSetting& b) {

@@ -1,5 +1,7 @@
 // s3d report: the sweep, the Pareto front, the inpainting fill, the plot, and the command end
 // to end (its files, the front it marks, bad input).
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -20,6 +22,17 @@ namespace {
 
 using cli::ErrorClass;
 using cli::SweepSetting;
+
+// The diffuse clip with a post chain: bloom from a threshold low enough that the sky reaches it,
+// the warm grade and MLAA, so that each cut but after-motion-blur (no dynamic objects, no motion
+// blur) has passes of its own after it.
+std::string diffuseClipWithEffects() {
+  std::string clip = kDiffuseClip;
+  const size_t end = clip.rfind('}');
+  clip.insert(end, R"(,  "effects": {"bloom": true, "bloomThreshold": 0.3, "grade": "warm", "mlaa": true}
+)");
+  return clip;
+}
 
 TEST(ParetoFront, KeepsExactlyThePointsNoOtherIsFasterAndBetterThan) {
   //                        fast+bad  slow+good  dominated  equal to the first
@@ -81,7 +94,26 @@ TEST(SweepSettings, UnknownAxisListsTheValidOnes) {
   } catch (const cli::OptionError& e) {
     EXPECT_NE(std::string(e.what()).find("'speed'"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("hdr_format"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("stereo_at"), std::string::npos) << e.what();
   }
+}
+
+TEST(SweepSettings, StereoAtListsEveryCutAsFinishedEyesWithDisplayTheirDefault) {
+  const std::vector<SweepSetting> s = cli::sweepSettings({"stereo_at", "filter"}, 2);
+  std::vector<std::string> labels;
+  for (const SweepSetting& x : s) labels.push_back(cli::settingLabel(x));
+  EXPECT_EQ(labels, (std::vector<std::string>{"default", "filter=nearest", "filter=cubic", "stereo_at=hdr",
+                                              "stereo_at=after-motion-blur", "stereo_at=after-bloom",
+                                              "stereo_at=before-mlaa", "stereo_at=display"}));
+  for (size_t i = 0; i < s.size(); ++i) {
+    const bool finished = i >= 3;
+    EXPECT_EQ(cli::measuredOf(s[i]) == cli::Measured::FinishedEyes, finished) << labels[i];
+    // One default per block: "default" for the conversions, display for the finished eyes.
+    EXPECT_EQ(cli::isBlockDefault(s[i]), i == 0 || labels[i] == "stereo_at=display") << labels[i];
+    if (finished) EXPECT_EQ(s[i].stereoAt, allPostCuts()[i - 3]) << labels[i];
+  }
+  // The cut is not a render setting: every cut shares the default's render.
+  EXPECT_TRUE(cli::sameRender(s[0], s[3]));
 }
 
 TEST(InpaintHoles, FillsEmptyPixelsFromTheirSurroundingsOnly) {
@@ -124,9 +156,11 @@ TEST(ErrorTimePlot, DrawsEveryPointAndRejectsBadTimes) {
 
 class MeasureSweep : public ::testing::Test {
  protected:
-  // wideRig: 6x the interaxial, so that the small frame opens disocclusions.
-  static std::vector<cli::SettingResult> run(const std::vector<std::string>& axes, int cores, bool wideRig = false) {
-    std::string clip = kDiffuseClip;
+  // wideRig: 6x the interaxial, so that the small frame opens disocclusions; effects: the
+  // clip's post chain (diffuseClipWithEffects), applied as s3d report's setup does.
+  static std::vector<cli::SettingResult> run(const std::vector<std::string>& axes, int cores, bool wideRig = false,
+                                             bool effects = false) {
+    std::string clip = effects ? diffuseClipWithEffects() : std::string(kDiffuseClip);
     const std::string rig = "\"interaxial\": 0.1";
     if (wideRig) clip.replace(clip.find(rig), rig.size(), "\"interaxial\": 0.6");
     const Scene scene = parseClip(clip, "diffuse.json");
@@ -134,6 +168,7 @@ class MeasureSweep : public ::testing::Test {
     f.width = 160;
     f.height = 90;
     f.overscanPx = 4;
+    applyClipEffects(f, scene.effects);
     return cli::measureSweep(scene, buildMeshes(scene), {0}, f, nullptr, cli::sweepSettings(axes, cores));
   }
 };
@@ -166,6 +201,45 @@ TEST_F(MeasureSweep, EmptyHolesAreWorseThanFilledOnes) {
   // Fills differ in holes: the visible pixels barely change (only where the linear filter's
   // footprint reaches into a hole next to them).
   EXPECT_NEAR(r[1].errors[int(ErrorClass::Visible)].psnrDb, r[0].errors[int(ErrorClass::Visible)].psnrDb, 0.05);
+}
+
+TEST_F(MeasureSweep, FinishedEyesAtEveryCutMatchTheTrueFinishedEyesAndLeaveTheConversionsAlone) {
+  const auto r = run({"fill", "stereo_at"}, 2, true, true);
+  ASSERT_EQ(r.size(), 1u + 3 + allPostCuts().size());
+  const auto without = run({"fill"}, 2, true, true);
+  ASSERT_EQ(without.size(), 4u);
+  // The conversions measure what they measure without the finished eyes, to the bit.
+  for (size_t i = 0; i < without.size(); ++i)
+    for (int c = 0; c < cli::kErrorClassCount; ++c) {
+      EXPECT_EQ(r[i].errors[c].psnrDb, without[i].errors[c].psnrDb) << cli::settingLabel(r[i].setting) << " " << c;
+      EXPECT_EQ(r[i].errors[c].ssim, without[i].errors[c].ssim);
+    }
+  for (size_t i = 4; i < r.size(); ++i) {
+    const std::string label = cli::settingLabel(r[i].setting);
+    const auto& e = r[i].errors;
+    // Finite and close to the truth: the diffuse scene's eyes differ by the reprojection's error.
+    EXPECT_TRUE(std::isfinite(e[int(ErrorClass::All)].psnrDb)) << label;
+    EXPECT_GT(e[int(ErrorClass::All)].psnrDb, 25) << label;
+    EXPECT_LT(e[int(ErrorClass::All)].psnrDb, kPsnrCapDb) << label;  // not the truth itself
+    EXPECT_GT(e[int(ErrorClass::Visible)].psnrDb, 28) << label;
+    // The classes are the conversion's (the same center, depth and rig).
+    for (int c = 0; c < cli::kErrorClassCount; ++c) EXPECT_EQ(e[c].pixels, r[0].errors[c].pixels) << label << " " << c;
+    EXPECT_GT(e[int(ErrorClass::Disocclusion)].pixels, 0);
+    // The stage's time only.
+    EXPECT_GT(r[i].reprojectMs, 0) << label;
+    EXPECT_GT(r[i].eyesPostMs, 0) << label;  // at display: the 8 bits
+    EXPECT_EQ(r[i].renderMs, 0) << label;
+    EXPECT_EQ(r[i].convertMs, 0) << label;
+    EXPECT_EQ(r[i].totalMs(), r[i].reprojectMs + r[i].eyesPostMs);
+  }
+  // The eyes' own chains make other eyes than the center's chain reprojected: MLAA (before-mlaa
+  // against display) and bloom (hdr against after-bloom).
+  const auto at = [&](const char* cut) {
+    return std::find_if(r.begin(), r.end(), [&](const cli::SettingResult& x) { return x.setting.value == cut; })
+        ->errors[int(ErrorClass::All)];
+  };
+  EXPECT_NE(at("before-mlaa").mae, at("display").mae);
+  EXPECT_NE(at("hdr").mae, at("after-bloom").mae);
 }
 
 class Report : public CliTest {
@@ -244,12 +318,75 @@ TEST_F(Report, OnTheFramesRenderWroteItMeasuresWhatItMeasuresOnTheClip) {
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.err.find("needs a clip"), std::string::npos) << r.err;
   EXPECT_TRUE(filesBelow(dir_ / "hdr").empty());
+  // Nor a post chain to cut: the finished-eye axis is refused by name.
+  r = runS3d("report " + q(dir_ / "frames") + " -o " + q(dir_ / "cut") + " --axes fill,stereo_at --quiet");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("--axes stereo_at"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("needs a clip"), std::string::npos) << r.err;
+  EXPECT_TRUE(filesBelow(dir_ / "cut").empty());
+}
+
+TEST_F(Report, StereoAtMeasuresTheFinishedEyesInABlockOfItsOwn) {
+  const fs::path clip = dir_ / "effects.json";
+  std::ofstream(clip) << diffuseClipWithEffects();
+  const RunResult r = runS3d("report " + q(clip) + " -o " + q(dir_ / "rep") +
+                             " --width 96 --height 54 --overscan 4 --axes stereo_at --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(filesBelow(dir_ / "rep"), (std::vector<std::string>{"report.csv", "report.md", "report.png",
+                                                                "report_finished_eyes.csv", "report_finished_eyes.png"}));
+  EXPECT_EQ(readCsv(dir_ / "rep" / "report.csv").size(), 2u);  // the conversions: the default alone
+  const auto csv = readCsv(dir_ / "rep" / "report_finished_eyes.csv");
+  ASSERT_EQ(csv.size(), 1u + allPostCuts().size());
+  const auto& head = csv[0];
+  auto col = [&](const std::string& name) { return size_t(std::find(head.begin(), head.end(), name) - head.begin()); };
+  ASSERT_LT(col("stage_ms"), head.size());
+  ASSERT_LT(col("disocclusion_psnr_db"), head.size());
+  std::vector<double> t, q;
+  for (size_t i = 1; i < csv.size(); ++i) {
+    ASSERT_EQ(csv[i].size(), head.size()) << i;
+    EXPECT_EQ(csv[i][0], "stereo_at");
+    EXPECT_EQ(csv[i][1], postCutName(allPostCuts()[i - 1]));
+    EXPECT_EQ(csv[i][col("default")], csv[i][1] == "display" ? "1" : "0");
+    const double stage = std::stod(csv[i][col("stage_ms")]);
+    EXPECT_GT(stage, 0);
+    EXPECT_NEAR(stage, std::stod(csv[i][col("reproject_ms")]) + std::stod(csv[i][col("eyes_post_ms")]), 1e-6 * stage);
+    for (const char* psnr : {"all_psnr_db", "visible_psnr_db"}) {
+      const double db = std::stod(csv[i][col(psnr)]);
+      EXPECT_TRUE(std::isfinite(db)) << csv[i][1];
+      EXPECT_GT(db, 20) << psnr << " at " << csv[i][1];
+    }
+    t.push_back(stage);
+    q.push_back(std::stod(csv[i][col("all_psnr_db")]));
+  }
+  // The block's own front, of its own figures; the report says where its default is.
+  const std::vector<bool> front = cli::paretoFront(t, q, {0.05, 0.05});
+  for (size_t i = 1; i < csv.size(); ++i) EXPECT_EQ(csv[i][col("pareto")], front[i - 1] ? "1" : "0") << i;
+  EXPECT_NE(r.out.find(std::string("default cut (stereo_at=display) is ") + (front.back() ? "on" : "NOT on") +
+                       " the finished eyes' Pareto front"),
+            std::string::npos)
+      << r.out;
+  std::ifstream md(dir_ / "rep" / "report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("## Finished eyes"), std::string::npos) << text;
+  EXPECT_NE(text.find("| setting | reproject ms | eyes' post ms | stage ms |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| **stereo_at=display** |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| stereo_at=hdr |"), std::string::npos) << text;
+  EXPECT_EQ(readImage((dir_ / "rep" / "report_finished_eyes.png").string(), 0).pixels.size(), cv::Size(1200, 760));
+}
+
+TEST_F(Report, StereoAtIsNotSweptWhereThePostChainRunsNoEffect) {
+  const RunResult r = runS3d("report " + q(clip_) + " -o " + q(dir_ / "rep") +
+                             " --width 96 --height 54 --frames 0 --axes stereo_at --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("stereo_at: not swept, the clip's post chain runs no effect"), std::string::npos) << r.out;
+  EXPECT_EQ(filesBelow(dir_ / "rep"), (std::vector<std::string>{"report.csv", "report.md", "report.png"}));
 }
 
 TEST_F(Report, BadAxisAndFramesOutsideTheClipAreErrorsAndWriteNothing) {
   RunResult r = runS3d("report " + q(clip_) + " -o " + q(dir_ / "rep") + " --axes filter,speed");
   EXPECT_NE(r.exitCode, 0);
   EXPECT_NE(r.err.find("speed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("stereo_at"), std::string::npos) << r.err;  // among the valid axes
   r = runS3d("report " + q(clip_) + " -o " + q(dir_ / "rep") + " --frames 0-3");
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.err.find("frame 2 is outside the clip"), std::string::npos) << r.err;
