@@ -188,7 +188,7 @@ int runReport(const ReportOptions& o) {
   if (finished) {
     const Block b = reportBlock(results, Measured::FinishedEyes, o, dir, "report_finished_eyes",
                                 name + ": finished eyes against the stereo stage's time",
-                                "stereo stage per frame, ms (reprojection at the cut + both eyes' rest of the post chain)",
+                                "stereo stage per frame, ms (reprojection + both eyes' rest of the chain)",
                                 "PSNR of the finished eyes vs the true finished eyes, dB (8-bit display)", frames.back());
     md += std::string("\n") + kFinishedEyesText + b.table + "\n" + b.frontLine;
   }
