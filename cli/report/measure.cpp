@@ -168,8 +168,8 @@ cv::Mat displayCodes(const cv::Mat& srgb8) {
   return out;
 }
 
-// The finished eyes of the stereo stage as setting s makes them: how `s3d render --stereo`
-// runs it, with s's finished-eye axes. Today the cut is the one.
+// The frame settings with which `s3d render --stereo` makes the finished eyes of setting s: its
+// finished-eye axes (the cut; a further such axis sets its part here).
 FrameSettings finishedEyesOf(const FrameSettings& frame, const SweepSetting& s) {
   FrameSettings out = frame;
   out.cut = s.stereoAt;
@@ -193,7 +193,9 @@ StageTimes measureFinishedEyes(SweepFrame& f, RenderedFrame& center, const Adapt
   {
     const auto limit = limitThreads(threadsOf(s));
     AdaptationState adaptation = before;  // the same exposure as the render: the history it started from
+    [[maybe_unused]] const double exposure = center.exposure.bufferExposure;
     runPostPasses(center, scene, meshes, settings, adaptation);
+    assert(center.exposure.bufferExposure == exposure);  // the true eyes' chains had it too
     for (int run = 0; run < kConvertRuns; ++run) {
       runStereoStage(stage, center, scene, settings);
       if (run == 0 || stage.reprojectMs + stage.postMs < best.reprojectMs + best.eyesPostMs)
