@@ -168,12 +168,18 @@ cv::Mat displayCodes(const cv::Mat& srgb8) {
   return out;
 }
 
-// The frame settings with which `s3d render --stereo` makes the finished eyes of setting s: its
-// finished-eye axes (the cut; a further such axis sets its part here).
-FrameSettings finishedEyesOf(const FrameSettings& frame, const SweepSetting& s) {
-  FrameSettings out = frame;
-  out.cut = s.stereoAt;
-  return out;
+// How `s3d render --stereo` makes the finished eyes of setting s: the frame settings with its
+// finished-eye axes (the cut), and the stage's treatment of a translucent layer (the command's
+// default, layered at hdr and flat elsewhere; a further finished-eye axis sets its part here).
+struct FinishedEyesRun {
+  FrameSettings frame;
+  StageTranslucency translucency = StageTranslucency::Auto;
+};
+
+FinishedEyesRun finishedEyesOf(const FrameSettings& frame, const SweepSetting& s) {
+  FinishedEyesRun run{frame};
+  run.frame.cut = s.stereoAt;
+  return run;
 }
 
 struct StageTimes {
@@ -188,17 +194,17 @@ StageTimes measureFinishedEyes(SweepFrame& f, RenderedFrame& center, const Adapt
                                const Scene& scene, const SceneMeshes& meshes, const SweepSetting& s,
                                std::array<ErrorSums, kErrorClassCount>& sums, StereoStage& stage,
                                std::vector<EyeResult>& scratch) {
-  const FrameSettings settings = finishedEyesOf(frame, s);
+  const FinishedEyesRun run = finishedEyesOf(frame, s);
   StageTimes best;
   {
     const auto limit = limitThreads(threadsOf(s));
     AdaptationState adaptation = before;  // the same exposure as the render: the history it started from
     [[maybe_unused]] const double exposure = center.exposure.bufferExposure;
-    runPostPasses(center, scene, meshes, settings, adaptation);
+    runPostPasses(center, scene, meshes, run.frame, adaptation);
     assert(center.exposure.bufferExposure == exposure);  // the true eyes' chains had it too
-    for (int run = 0; run < kConvertRuns; ++run) {
-      runStereoStage(stage, center, scene, settings);
-      if (run == 0 || stage.reprojectMs + stage.postMs < best.reprojectMs + best.eyesPostMs)
+    for (int attempt = 0; attempt < kConvertRuns; ++attempt) {
+      runStereoStage(stage, center, scene, run.frame, run.translucency);
+      if (attempt == 0 || stage.reprojectMs + stage.postMs < best.reprojectMs + best.eyesPostMs)
         best = {stage.reprojectMs, stage.postMs};
     }
   }

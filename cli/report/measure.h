@@ -47,7 +47,8 @@ struct SettingResult {
 // A finished-eye setting runs the center's post chain again on its configuration's render,
 // with the exposure history that render started from and the setting's cut (the frame hands its
 // image over there, as `s3d render --stereo --stereo-at` renders it), then the stereo stage
-// (runStereoStage; the fastest of 3 runs), and measures its finished eyes against the truth's
+// (runStereoStage with its default translucency: a translucent layer layered at hdr, flat
+// elsewhere; the fastest of 3 runs), and measures its finished eyes against the truth's
 // finished eyes (RenderedFrame::leftPost, rightPost) per pixel class; the classes are those of
 // the conversions (they depend on the depth and the rig, not on the cut). The existing
 // settings' renders and numbers are the same with or without finished-eye settings.
