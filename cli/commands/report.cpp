@@ -67,9 +67,11 @@ bool postEffectsRun(const Scene& scene, const FrameSettings& settings) {
 
 // What report.md says above the finished eyes' table: what they are, and what the time holds.
 const char* kFinishedEyesText =
-    "## Finished eyes: the stereo stage at each cut of the post chain (axis stereo_at)\n\n"
+    "## Finished eyes: the stereo stage at each cut of the post chain (axes stereo_at, translucent)\n\n"
     "What `s3d render --stereo --stereo-at CUT` makes: the center's post-chain image at the cut is reprojected "
-    "into both eyes, and each eye runs the rest of the chain. Error: these finished 8-bit eyes against the true "
+    "into both eyes, and each eye runs the rest of the chain. The axis translucent (clips with translucent "
+    "surfaces) compares, at the hdr cut, the blend moved with the opaque depth (flat, the talk's) with the "
+    "translucent layer reprojected with its own depth (layered). Error: these finished 8-bit eyes against the true "
     "eyes, each rendered and run through its own post chain at the center's exposure (display-referred, "
     "codes / 255), on all pixels and per pixel class (the classes of a reprojection of the same center view with "
     "diagnostics: they depend on the depth and the rig, not on the cut). Time (stage ms): the stage alone, the "
@@ -114,8 +116,10 @@ Block reportBlock(std::vector<SettingResult>& results, Measured measured, const 
   std::snprintf(ties, sizeof ties, " (ties: times within %g%%, PSNR within %g dB)\n", o.tieTimePercent, o.tiePsnrDb);
   b.frontLine = measured == Measured::Conversion
                     ? std::string("the default setting is ") + (defaultOnFront ? "on" : "NOT on") + " the Pareto front" + ties
-                    : "the default cut (" + defaultLabel + ") is " + (defaultOnFront ? "on" : "NOT on") +
-                          " the finished eyes' Pareto front" + ties;
+                    : defaultLabel.empty()
+                        ? "the finished eyes' default (stereo_at=display) is not among these rows (add --axes stereo_at)\n"
+                        : "the default cut (" + defaultLabel + ") is " + (defaultOnFront ? "on" : "NOT on") +
+                              " the finished eyes' Pareto front" + ties;
   writeTextFile((dir / (fileStem + ".csv")).string(), csvTable(results, measured));
   ImageToWrite plot;
   plot.pixels = errorTimePlot(points, title, xLabel, yLabel);
@@ -129,7 +133,7 @@ int runReport(const ReportOptions& o) {
   const bool folder = std::filesystem::is_directory(o.clip);
   std::vector<std::string> axes = o.axes;
   if (folder && !o.axesGiven)  // the frames are stored already: no render axes, no post chain
-    for (const char* a : {"hdr_format", "probe_lookup", "shadow_mask", "stereo_at"}) std::erase(axes, a);
+    for (const char* a : {"hdr_format", "probe_lookup", "shadow_mask", "stereo_at", "translucent"}) std::erase(axes, a);
   const std::vector<SweepSetting> settings = sweepSettings(axes, cores);
   std::vector<int> frames;
   std::vector<SettingResult> results;
@@ -158,6 +162,10 @@ int runReport(const ReportOptions& o) {
     const bool dynamic = std::any_of(scene.instances.begin(), scene.instances.end(),
                                      [](const SceneInstance& i) { return i.dynamic; });
     const bool post = postEffectsRun(scene, setup->settings);
+    const bool translucent = std::any_of(scene.instances.begin(), scene.instances.end(),
+                                         [&scene](const SceneInstance& i) { return isTranslucent(scene, i); });
+    if (!translucent && std::find(axes.begin(), axes.end(), "translucent") != axes.end())
+      notes += "translucent: not swept, the clip has no translucent surface (no material with opacity below 1)\n";
     if (!post && std::find(axes.begin(), axes.end(), "stereo_at") != axes.end())
       notes += "stereo_at: not swept, the clip's post chain runs no effect (its `effects` key turns on none of bloom, "
                "grade, MLAA, motion blur of dynamic objects)\n";
@@ -166,6 +174,7 @@ int runReport(const ReportOptions& o) {
       if (s.axis == "probe_lookup" && !scene.probes.enabled) continue;
       if (s.axis == "shadow_mask" && !dynamic) continue;
       if (s.axis == "stereo_at" && !post) continue;
+      if (s.axis == "translucent" && !translucent) continue;
       used.push_back(s);
     }
     if (!o.quiet) std::printf("report: %zu settings over %zu frames of %s\n", used.size(), frames.size(), o.clip.c_str());
@@ -222,7 +231,8 @@ Command addReportCommand(CLI::App& root) {
   std::string axesHelp = "Axes to sweep, comma-separated (default all:";
   for (const std::string& a : sweepAxes()) axesHelp += " " + a;
   app->add_option("--axes", o->axes,
-                  axesHelp + "; a folder: all but the render axes hdr_format, probe_lookup, shadow_mask and stereo_at)")
+                  axesHelp + "; a folder: all but the render axes hdr_format, probe_lookup, shadow_mask, stereo_at and "
+                             "translucent)")
       ->delimiter(',')
       ->check(CLI::IsMember(sweepAxes()))
       ->each([o](const std::string&) { o->axesGiven = true; });

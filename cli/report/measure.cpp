@@ -179,6 +179,7 @@ struct FinishedEyesRun {
 FinishedEyesRun finishedEyesOf(const FrameSettings& frame, const SweepSetting& s) {
   FinishedEyesRun run{frame};
   run.frame.cut = s.stereoAt;
+  run.translucency = s.translucent;
   return run;
 }
 

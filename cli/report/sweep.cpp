@@ -8,7 +8,7 @@ namespace s3d::cli {
 
 const std::vector<std::string>& sweepAxes() {
   static const std::vector<std::string> axes = {"filter", "fill", "clamps", "hdr_format", "threads", "probe_lookup",
-                                                  "shadow_mask", "stereo_at"};
+                                                  "shadow_mask", "stereo_at", "translucent"};
   return axes;
 }
 
@@ -56,6 +56,12 @@ std::vector<SweepSetting> sweepSettings(const std::vector<std::string>& axes, in
       add(axis, "full", [](SweepSetting& s) { s.fullResolutionMask = true; });
     } else if (axis == "stereo_at") {
       for (PostCut c : allPostCuts()) add(axis, postCutName(c), [c](SweepSetting& s) { s.stereoAt = c; });
+    } else if (axis == "translucent") {
+      for (const auto& [name, t] : {std::pair{"flat", StageTranslucency::Flat}, std::pair{"layered", StageTranslucency::Layered}})
+        add(axis, name, [t](SweepSetting& s) {
+          s.translucent = t;
+          s.stereoAt = PostCut::Hdr;
+        });
     }
   }
   return out;
@@ -68,12 +74,12 @@ std::string settingLabel(const SweepSetting& s) {
 }
 
 Measured measuredBy(const std::string& axis) {
-  return axis == "stereo_at" ? Measured::FinishedEyes : Measured::Conversion;
+  return axis == "stereo_at" || axis == "translucent" ? Measured::FinishedEyes : Measured::Conversion;
 }
 
 bool isBlockDefault(const SweepSetting& s) {
   if (measuredOf(s) == Measured::Conversion) return s.axis == "default";
-  return s.stereoAt == SweepSetting{}.stereoAt;
+  return s.stereoAt == SweepSetting{}.stereoAt && s.translucent == SweepSetting{}.translucent;
 }
 
 bool sameLighting(const SweepSetting& a, const SweepSetting& b) {

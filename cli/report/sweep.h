@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/pipeline/stereo_stage.h"
 #include "render/frame/post_cut.h"
 #include "render/hdr/hdr_format.h"
 #include "render/probe/probe_lighting.h"
@@ -24,6 +25,7 @@ struct SweepSetting {
   bool fullResolutionMask = false;                // clips with dynamic shadow casters
   // Finished-eye axes (measuredBy: FinishedEyes): how s3d render --stereo makes its finished eyes.
   PostCut stereoAt = PostCut::Display;  // the stereo stage's cut of the post chain (--stereo-at)
+  StageTranslucency translucent = StageTranslucency::Auto;  // its translucent layer (--translucent)
 };
 
 // What a setting's eyes are measured as. The two are errors and times of different things, so
@@ -56,6 +58,8 @@ bool isBlockDefault(const SweepSetting& s);
 //   stereo_at   hdr, after-motion-blur, after-bloom, before-mlaa, display   (default display;
 //               finished eyes: every value is a row of that block, the default among them;
 //               a finished-eye axis lists all its values, since that block has no "default" row)
+//   translucent flat, layered, both at stereo_at=hdr (the cut where layered works; clips with
+//               translucent surfaces; finished eyes)
 const std::vector<std::string>& sweepAxes();
 
 // The default setting, then each axis of `axes` (names of sweepAxes(), in that order) value by

@@ -326,6 +326,41 @@ TEST_F(Report, OnTheFramesRenderWroteItMeasuresWhatItMeasuresOnTheClip) {
   EXPECT_TRUE(filesBelow(dir_ / "cut").empty());
 }
 
+TEST(SweepSettings, TranslucentComparesFlatAndLayeredAtTheHdrCutAsFinishedEyes) {
+  const std::vector<SweepSetting> s = cli::sweepSettings({"translucent"}, 2);
+  ASSERT_EQ(s.size(), 3u);
+  for (size_t i = 1; i < 3; ++i) {
+    EXPECT_EQ(cli::measuredOf(s[i]), cli::Measured::FinishedEyes);
+    EXPECT_EQ(s[i].stereoAt, PostCut::Hdr) << "layered works at the hdr cut only";
+    EXPECT_FALSE(cli::isBlockDefault(s[i]));
+  }
+  EXPECT_EQ(s[1].translucent, cli::StageTranslucency::Flat);
+  EXPECT_EQ(s[2].translucent, cli::StageTranslucency::Layered);
+}
+
+TEST_F(Report, TranslucentLayeredIsNearerTheTrueFinishedEyesThanFlatOnAGlassPane) {
+  const fs::path clip = dir_ / "glass.json";
+  std::ofstream(clip) << withGlassPane(kDiffuseClip);
+  const RunResult r = runS3d("report " + q(clip) + " -o " + q(dir_ / "rep") +
+                             " --width 160 --height 90 --axes translucent --quiet");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto csv = readCsv(dir_ / "rep" / "report_finished_eyes.csv");
+  ASSERT_EQ(csv.size(), 3u);
+  const auto& head = csv[0];
+  const size_t all = size_t(std::find(head.begin(), head.end(), "all_psnr_db") - head.begin());
+  ASSERT_LT(all, head.size());
+  EXPECT_EQ(csv[1][1], "flat");
+  EXPECT_EQ(csv[2][1], "layered");
+  EXPECT_GT(std::stod(csv[2][all]), std::stod(csv[1][all]) + 0.5) << "layered " << csv[2][all] << ", flat " << csv[1][all];
+  EXPECT_NE(r.out.find("default (stereo_at=display) is not among these rows"), std::string::npos) << r.out;
+  // A clip without translucent surfaces does not sweep the axis, and says so.
+  const fs::path plain = dir_ / "plain.json";
+  std::ofstream(plain) << kDiffuseClip;
+  const RunResult p = runS3d("report " + q(plain) + " -o " + q(dir_ / "plain") + " --width 96 --height 54 --axes translucent");
+  ASSERT_EQ(p.exitCode, 0) << p.err;
+  EXPECT_NE(p.out.find("translucent: not swept"), std::string::npos) << p.out;
+}
+
 TEST_F(Report, StereoAtMeasuresTheFinishedEyesInABlockOfItsOwn) {
   const fs::path clip = dir_ / "effects.json";
   std::ofstream(clip) << diffuseClipWithEffects();
