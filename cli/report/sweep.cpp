@@ -57,11 +57,13 @@ std::vector<SweepSetting> sweepSettings(const std::vector<std::string>& axes, in
     } else if (axis == "stereo_at") {
       for (PostCut c : allPostCuts()) add(axis, postCutName(c), [c](SweepSetting& s) { s.stereoAt = c; });
     } else if (axis == "translucent") {
-      for (const auto& [name, t] : {std::pair{"flat", StageTranslucency::Flat}, std::pair{"layered", StageTranslucency::Layered}})
-        add(axis, name, [t](SweepSetting& s) {
+      for (const auto& value : {std::pair{"flat", StageTranslucency::Flat}, std::pair{"layered", StageTranslucency::Layered}}) {
+        const StageTranslucency t = value.second;  // a copy: clang cannot capture a structured binding
+        add(axis, value.first, [t](SweepSetting& s) {
           s.translucent = t;
           s.stereoAt = PostCut::Hdr;
         });
+      }
     }
   }
   return out;
