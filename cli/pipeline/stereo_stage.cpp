@@ -14,12 +14,28 @@ double msSince(Clock::time_point t) { return std::chrono::duration<double, std::
 
 constexpr EyeView kEyes[2] = {{"left", -0.5}, {"right", 0.5}};
 
+// A reprojected eye's color (R, G, B, then vx, vy when `velocity` is allocated) into `pixels`
+// and `velocity` (views of the eye images: the whole eye or one cell of it).
+void unpackEye(const cv::Mat& eye, cv::Mat pixels, cv::Mat velocity) {
+  cv::Mat outs[2] = {pixels, velocity};
+  const int fromTo[] = {0, 0, 1, 1, 2, 2, 3, 3, 4, 4};
+  cv::mixChannels(&eye, 1, outs, velocity.empty() ? 1 : 2, fromTo, velocity.empty() ? 3 : 5);
+}
+
+// Each eye of st.images from `cut` through the rest of the chain, timed into st.postMs.
+void runEyesPost(StereoStage& st, PostCut cut, const FrameExposure& exposure, const Scene& scene,
+                 const FrameSettings& settings) {
+  const auto t = Clock::now();
+  for (std::size_t e = 0; e < 2; ++e) runPostFrom(cut, st.images[e], st.post[e], exposure, scene, settings, st.times[e]);
+  st.postMs = msSince(t);
+}
+
 }  // namespace
 
 void runStereoStage(StereoStage& st, const PostImage& cut, std::span<const StereoCell> cells, cv::Size eyeSize,
                     const FrameExposure& exposure, const Scene& scene, const FrameSettings& settings) {
   if (!settings.cut || cut.pixels.empty()) throw std::invalid_argument("stereo stage: the frame was rendered without a cut");
-  auto t = Clock::now();
+  const auto t = Clock::now();
   const bool velocity = !cut.velocity.empty();
   const cv::Mat* source = &cut.pixels;
   if (velocity) {
@@ -59,20 +75,14 @@ void runStereoStage(StereoStage& st, const PostImage& cut, std::span<const Stere
         img.pixels = eye;
         img.velocity.release();
       } else if (velocity) {
-        cv::Mat outs[2] = {img.pixels(c.target), img.velocity(c.target)};
-        const int fromTo[] = {0, 0, 1, 1, 2, 2, 3, 3, 4, 4};
-        cv::mixChannels(&eye, 1, outs, 2, fromTo, 5);
+        unpackEye(eye, img.pixels(c.target), img.velocity(c.target));
       } else {
         eye.copyTo(img.pixels(c.target));
       }
     }
   }
   st.reprojectMs = cut.handOverMs + msSince(t);
-
-  t = Clock::now();
-  for (std::size_t e = 0; e < 2; ++e)
-    runPostFrom(*settings.cut, st.images[e], st.post[e], exposure, scene, settings, st.times[e]);
-  st.postMs = msSince(t);
+  runEyesPost(st, *settings.cut, exposure, scene, settings);
 }
 
 namespace {
@@ -82,7 +92,7 @@ namespace {
 // surfaces), blended per eye, then each eye's whole chain.
 void runLayeredHdrStage(StereoStage& st, const RenderedFrame& f, const Scene& scene, const FrameSettings& settings) {
   const Camera& cam = f.pose.camera;
-  auto t = Clock::now();
+  const auto t = Clock::now();
   const TranslucentLayer& layer = f.center.translucent;
   const bool velocity = !f.cut.velocity.empty();
   cv::Mat scaled;
@@ -105,23 +115,12 @@ void runLayeredHdrStage(StereoStage& st, const RenderedFrame& f, const Scene& sc
     const cv::Mat& eye = st.reprojected[e].color;
     if (img.pixels.data == eye.data) img.pixels.release();
     img.pixels.create(eye.size(), CV_32FC3);
-    cv::Mat outs[2] = {img.pixels, cv::Mat()};
-    if (velocity) {
-      img.velocity.create(eye.size(), CV_32FC2);
-      outs[1] = img.velocity;
-      const int fromTo[] = {0, 0, 1, 1, 2, 2, 3, 3, 4, 4};
-      cv::mixChannels(&eye, 1, outs, 2, fromTo, 5);
-    } else {
-      img.velocity.release();
-      const int fromTo[] = {0, 0, 1, 1, 2, 2};
-      cv::mixChannels(&eye, 1, outs, 1, fromTo, 3);
-    }
+    if (velocity) img.velocity.create(eye.size(), CV_32FC2);
+    else img.velocity.release();
+    unpackEye(eye, img.pixels, img.velocity);
   }
   st.reprojectMs = f.cut.handOverMs + msSince(t);
-  t = Clock::now();
-  for (std::size_t e = 0; e < 2; ++e)
-    runPostFrom(PostCut::Hdr, st.images[e], st.post[e], f.exposure, scene, settings, st.times[e]);
-  st.postMs = msSince(t);
+  runEyesPost(st, PostCut::Hdr, f.exposure, scene, settings);
 }
 
 }  // namespace
