@@ -53,8 +53,7 @@ struct ConvertOptions {
   std::string summaryPath;
   bool quiet = false;
   size_t progressEvery = 1;
-  std::string codec;
-  std::optional<double> fps;
+  VideoOutputOptions video;
 };
 
 int effectiveThreads() {
@@ -85,6 +84,49 @@ void addTemporalOptions(CLI::App& app, TemporalOptions& t) {
                  "disparity) is a cut: the smoothing restarts (default: never)")
       ->check(CLI::PositiveNumber)
       ->needs(ac);
+}
+
+// "8M", "2500k", "6000000": bits per second.
+int64_t parseBitrate(const std::string& text) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  const std::string unit = text.substr(used);
+  const double scale = unit.empty() ? 1 : unit == "k" || unit == "K" ? 1e3 : unit == "M" || unit == "m" ? 1e6 : 0;
+  if (used == 0 || scale == 0 || !(v > 0) || !std::isfinite(v * scale) || v * scale > 1e12)
+    throw OptionError("--bitrate " + text + ": give bits per second, e.g. 8M, 2500k or 6000000");
+  return int64_t(std::llround(v * scale));
+}
+
+void addVideoOutputOptions(CLI::App& app, VideoOutputOptions& v) {
+  app.add_option("--codec", v.encode.codec,
+                 "Video encoder: libx264 (h264), libx265 (h265, hevc), prores_ks (prores), ffv1, "
+                 "mjpeg, mpeg4, libvpx-vp9 (vp9) (default: by container: .mp4/.mov libx264, "
+                 ".mkv ffv1, .avi mjpeg, .webm vp9)");
+  app.add_option("--crf", v.encode.crf,
+                 "Constant rate factor for libx264/libx265/vp9 (lower is better; x264's default 23)")
+      ->check(CLI::Range(0, 63));
+  app.add_option_function<std::string>(
+         "--bitrate", [&v](const std::string& t) { v.encode.bitrate = parseBitrate(t); },
+         "Target video bit rate, bits per second (8M, 2500k)")
+      ->check(parsedCheck(parseBitrate, "bits per second"));
+  app.add_option("--pix-fmt", v.encode.pixelFormat,
+                 "Encoder pixel format, e.g. yuv420p, yuv420p10le, yuv422p10le (default: the "
+                 "encoder's, 10-bit when the input video has more than 8 bits; ffv1 keeps RGB)");
+  app.add_option("--preset", v.encode.preset, "libx264/libx265 preset (default medium)");
+  app.add_option("--encoder-threads", v.encode.threads,
+                 "The encoder's own threads (default 0: as many as it likes)")
+      ->check(CLI::Range(0, 256));
+  app.add_flag("--no-audio", v.noAudio,
+               "Leave out the input video's audio and subtitle streams (copied by default)");
+  app.add_option("--fps", v.fps,
+                 "Video output frame rate: new timestamps at this rate (default: the input "
+                 "video's own timestamps, or 24 for images)")
+      ->check(CLI::PositiveNumber);
 }
 
 void addOverlayOptions(CLI::App& app, OverlayOptions& ov) {
@@ -204,11 +246,11 @@ PipelineStages convertStages(const ConvertOptions& o, const ReprojectSettings& s
     takeOverlay(overlay, f);
     return true;
   };
-  stages.convert = [&o, &settings, layout, &overlay, videoOut = video.has_value()](ConvertedFrame& f) {
+  stages.convert = [&o, &settings, layout, &overlay, &video, videoOut = video.has_value()](ConvertedFrame& f) {
     reprojectFrame(f, o.stereo, settings);
     compositeOverlayOnEyes(f, overlay, o.stereo.flat);  // on the eyes, before any packing
     packLayout(f, layout);
-    if (videoOut) prepareVideoPicture(f, layout);
+    if (videoOut) prepareVideoPicture(f, layout, video->wide());
   };
   stages.write = [&o, layout, &video](ConvertedFrame& f) {
     if (video)
@@ -289,7 +331,8 @@ int runConvert(ConvertOptions& o) {
   Progress progress(progressModeFor(stderr, !chatty), toConvert.size(), o.progressEvery);
   std::optional<VideoOutput> video;
   if (out.video)
-    video.emplace(o.output, o.codec, o.fps.value_or(plan.video && input.videoFps() > 0 ? input.videoFps() : 24));
+    video.emplace(o.output, videoWriteSettings(o.video, input.video(), o.stereo.colorPath, selected,
+                                               out.layout, out.eyes.size()));
   TemporalState temporal;  // fresh for this run (a chunk is a run)
   nlohmann::json frameStats = nlohmann::json::array();
   summary.pipeline = runPipeline(toConvert, convertStages(o, settings, out.layout, input, temporal, overlay, video),
@@ -352,9 +395,7 @@ Command addConvertCommand(CLI::App& root) {
   app->add_option("--progress-every", o->progressEvery,
                   "Without a terminal: a progress line every N frames (default 1)")
       ->check(CLI::Range(1, 1 << 30));
-  app->add_option("--codec", o->codec, "Video output codec FOURCC (default: by container)");
-  app->add_option("--fps", o->fps, "Video output frame rate (default: the input video's, or 24)")
-      ->check(CLI::PositiveNumber);
+  addVideoOutputOptions(*app, o->video);
   return {app, [o] { return runConvert(*o); }};
 }
 

@@ -3,13 +3,6 @@
 #include <chrono>
 
 namespace s3d::cli {
-namespace {
-
-// Decoding and dropping this many frames costs about as much as one seek (which decodes
-// from the previous key frame anyway).
-constexpr int kSeekAhead = 48;
-
-}  // namespace
 
 FrameInput::FrameInput(const StereoOptions& opts, const FramePlan& plan) : opts_(opts), plan_(plan) {
   if (!plan.video) return;
@@ -33,7 +26,7 @@ bool FrameInput::read(int frame, ConvertedFrame& f) {
     f.input = readFrame(src);
   } else {
     f.colorFile = opts_.colorPath;
-    if (frame < next_ || frame > next_ + kSeekAhead) {
+    if (frame != next_) {  // the reader seeks only when a key frame lies between
       video_->seek(frame);
       next_ = frame;
     }
@@ -48,6 +41,7 @@ bool FrameInput::read(int frame, ConvertedFrame& f) {
       if (index >= frame) break;  // frames before `frame` are decoded and dropped
     }
     if (f.input.colorChannels.empty()) f.input.colorChannels = {"R", "G", "B"};
+    f.videoTime = video_->frameTime(frame);
   }
   f.times.readMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -11,6 +11,7 @@
 
 #include "cli/pipeline/stereo_options.h"
 #include "io/image_io.h"
+#include "io/video.h"
 #include "stereo/reproject.h"
 
 namespace s3d::cli {
@@ -48,6 +49,7 @@ struct ConvertedFrame {
   bool sequence = false;   // file names carry the frame number
   std::string colorFile;   // the frame's color file, for messages
   Frame input;
+  std::optional<VideoFrameTime> videoTime;  // a video input's frame: its place on the timeline
   FrameRig rig;
   std::vector<EyeResult> eyes;      // one per rig.eyes
   std::vector<cv::Mat> windowMasks; // per eye, CV_8U; only with settings.diagnostics
@@ -63,7 +65,7 @@ struct ConvertedFrame {
   FrameTimes times;
   // Output staging, reused from frame to frame when a pipeline recycles the ConvertedFrame:
   cv::Mat packed;   // both eyes in a one-file layout (packLayout)
-  cv::Mat display;  // CV_8UC3 display picture for a video output
+  cv::Mat display;  // CV_8UC3 (CV_16UC3 for a deeper video) display picture for a video output
 };
 
 // Synthesizes the eyes of f.input (already read; f.frame and f.colorFile set) into f.eyes,

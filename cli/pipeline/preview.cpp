@@ -30,21 +30,35 @@ cv::Mat linearRgb(const cv::Mat& color, Transfer transfer) {
   return rgb;
 }
 
-cv::Mat displayPreview(const cv::Mat& color, Transfer transfer) {
-  const cv::Mat rgb = rgbChannels(color);
-  cv::Mat out(rgb.size(), CV_8UC3);
-  const bool encode = transfer == Transfer::Linear;
+namespace {
+
+template <typename T>
+void encodeDisplay(const cv::Mat& rgb, cv::Mat& out, bool encode, float scale) {
   for (int y = 0; y < rgb.rows; ++y) {
     const auto* src = rgb.ptr<cv::Vec3f>(y);
-    auto* dst = out.ptr<cv::Vec3b>(y);
+    auto* dst = out.ptr<cv::Vec<T, 3>>(y);
     for (int x = 0; x < rgb.cols; ++x)
       for (int c = 0; c < 3; ++c) {
         float v = src[x][c];
         v = v > 0 ? std::min(v, 1.0f) : 0.0f;  // also maps NaN to 0
         if (encode) v = linearToSrgb(v);
-        dst[x][c] = static_cast<uint8_t>(v * 255.0f + 0.5f);
+        dst[x][c] = static_cast<T>(v * scale + 0.5f);
       }
   }
+}
+
+}  // namespace
+
+cv::Mat displayPreview(const cv::Mat& color, Transfer transfer, int depth) {
+  const cv::Mat rgb = rgbChannels(color);
+  const bool encode = transfer == Transfer::Linear;
+  if (depth == CV_16U) {
+    cv::Mat out(rgb.size(), CV_16UC3);
+    encodeDisplay<uint16_t>(rgb, out, encode, 65535.0f);
+    return out;
+  }
+  cv::Mat out(rgb.size(), CV_8UC3);
+  encodeDisplay<uint8_t>(rgb, out, encode, 255.0f);
   return out;
 }
 

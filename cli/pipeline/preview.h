@@ -17,8 +17,9 @@ cv::Mat rgbChannels(const cv::Mat& color);
 // CV_32FC3 linear RGB of `color` (CV_32FC(n)) whose values follow `transfer`.
 cv::Mat linearRgb(const cv::Mat& color, Transfer transfer);
 
-// CV_8UC3 sRGB-encoded display image of `color` (CV_32FC(n)), see the file comment.
-cv::Mat displayPreview(const cv::Mat& color, Transfer transfer);
+// CV_8UC3 (depth CV_16U: CV_16UC3) sRGB-encoded display image of `color` (CV_32FC(n)), see
+// the file comment.
+cv::Mat displayPreview(const cv::Mat& color, Transfer transfer, int depth = CV_8U);
 
 // CV_8UC1 preview of a source depth plane (CV_32F, stored values as `enc` describes), near
 // bright: decoded with the rig, then stereo's depthPreview of the planar depth; for the

@@ -1,6 +1,7 @@
 #include "cli/pipeline/video_output.h"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include "cli/pipeline/preview.h"
@@ -14,6 +15,16 @@ double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+// A frame rate as a fraction: whole and NTSC-style (24000/1001) rates exactly, others to
+// a thousandth.
+Rational rateOf(double fps) {
+  for (int den : {1, 1001}) {
+    const double num = fps * den;
+    if (std::abs(num - std::round(num)) < 1e-3 * den) return {int(std::lround(num)), den};
+  }
+  return {int(std::lround(fps * 1000)), 1000};
+}
+
 }  // namespace
 
 void checkVideoLayout(Layout layout, size_t eyeCount, const std::string& path) {
@@ -25,19 +36,60 @@ void checkVideoLayout(Layout layout, size_t eyeCount, const std::string& path) {
                       "or anaglyph, or --eyes left/right");
 }
 
-void prepareVideoPicture(ConvertedFrame& f, Layout layout) {
+VideoStereoMode videoStereoMode(Layout layout, size_t eyeCount) {
+  if (eyeCount != 2) return VideoStereoMode::Mono;
+  switch (layout) {
+    case Layout::Sbs:
+    case Layout::SbsHalf: return VideoStereoMode::SideBySide;
+    case Layout::Tb:
+    case Layout::TbHalf: return VideoStereoMode::TopBottom;
+    case Layout::Anaglyph: return VideoStereoMode::AnaglyphRedCyan;
+    default: return VideoStereoMode::Mono;
+  }
+}
+
+VideoWriteSettings videoWriteSettings(const VideoOutputOptions& o, const VideoReader* input,
+                                      const std::string& inputPath, const std::vector<int>& frames,
+                                      Layout layout, size_t eyeCount) {
+  VideoWriteSettings s;
+  s.encode = o.encode;
+  s.stereo = videoStereoMode(layout, eyeCount);
+  s.frameRate = rateOf(o.fps.value_or(24));
+  if (!input) return s;
+  const VideoStreamInfo& info = input->info();
+  s.color = info.color;
+  s.bits = info.bits;
+  if (!o.fps) {
+    s.frameRate = info.frameRate.num > 0 ? info.frameRate : rateOf(input->fps());
+    s.timeBase = info.timeBase;
+  }
+  if (!o.noAudio && !frames.empty()) {
+    s.copy.path = inputPath;
+    s.copy.timeBase = info.timeBase;
+    const VideoFrameTime first = input->frameTime(frames.front());
+    const VideoFrameTime last = input->frameTime(frames.back());
+    s.copy.startPts = first.pts;
+    s.copy.endPts = last.pts + last.duration;
+    s.copy.wholeFile = frames.front() == 0 && frames.back() == input->frameCount() - 1;
+  }
+  return s;
+}
+
+void prepareVideoPicture(ConvertedFrame& f, Layout layout, bool wide) {
   const auto start = Clock::now();
+  const int depth = wide ? CV_16U : CV_8U;
   if (layout == Layout::Separate)
-    f.display = displayPreview(f.eyes.at(0).color, f.input.transfer);
+    f.display = displayPreview(f.eyes.at(0).color, f.input.transfer, depth);
   else  // the anaglyph is linear RGB; the other layouts keep the eyes' transfer
     f.display = displayPreview(f.packed, layout == Layout::Anaglyph ? Transfer::Linear
-                                                                     : f.input.transfer);
+                                                                     : f.input.transfer, depth);
   f.times.convertMs += msSince(start);
 }
 
-VideoOutput::VideoOutput(std::string path, std::string codec, double fps)
-    : path_(std::move(path)), codec_(std::move(codec)), fps_(fps) {
-  if (codec_.empty()) codec_ = defaultVideoCodec(std::filesystem::path(path_).extension().string());
+VideoOutput::VideoOutput(std::string path, VideoWriteSettings settings)
+    : path_(std::move(path)), settings_(std::move(settings)) {
+  wide_ = videoOutputBits(path_, settings_) > 8;
+  retimed_ = settings_.timeBase.num == 0;
 }
 
 void VideoOutput::write(ConvertedFrame& f) {
@@ -45,9 +97,9 @@ void VideoOutput::write(ConvertedFrame& f) {
   if (!writer_) {
     if (auto parent = std::filesystem::path(path_).parent_path(); !parent.empty())
       std::filesystem::create_directories(parent);
-    writer_ = std::make_unique<VideoWriter>(path_, f.display.size(), fps_, codec_);
+    writer_ = std::make_unique<VideoWriter>(path_, f.display.size(), settings_);
   }
-  writer_->write(f.display, f.frame);
+  writer_->write(f.display, f.frame, retimed_ ? std::nullopt : f.videoTime);
   f.times.writeMs = msSince(start);
 }
 
