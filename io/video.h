@@ -73,8 +73,11 @@ struct VideoFrameTime {
 // normalized to [0,1], Transfer::SRGB (the display values as coded, converted from YUV with
 // the stream's matrix and range; an untagged stream is BT.709 from 720 lines up, else BT.601);
 // depth CV_32F integer codes 0..2^bits-1 (depthCodeMax 2^bits-1): a grey depth video's samples
-// as coded, a YUV or RGB depth video's red channel after conversion (the grey value of a grey
-// picture), at the depth stream's bit depth. Every read() allocates fresh Mats.
+// as coded, a planar YUV depth video's luma in full range (limited range expanded: the grey
+// value of a grey picture), another (RGB, packed) depth video's red channel after conversion,
+// at the depth stream's bit depth; a packed RGBD picture's depth half likewise (red channel). read() writes into the Frame's color and depth
+// planes when they have the size and type (a pipeline that recycles frames allocates once),
+// else allocates them.
 class VideoReader {
  public:
   // Opens the file(s) and scans their packets. Throws IoError naming the file: missing, not

@@ -75,6 +75,7 @@ struct Stream {
   int decoded = 0;            // pictures decoded since the last open (untimed streams)
   bool sought = false;        // a seek happened and its target is not decoded yet
   int next = 0;
+  cv::Mat rgb;  // the last picture converted to RGB (reused from frame to frame)
 
   void open() {
     std::error_code ec;
@@ -289,8 +290,9 @@ void setConversionColor(SwsContext* sws, const AVFrame& f) {
                            sws_getCoefficients(SWS_CS_DEFAULT), 1, 0, 1 << 16, 1 << 16);
 }
 
-// The decoded picture as packed RGB24 or RGB48 (CV_8UC3 / CV_16UC3).
-cv::Mat toRgb(Stream& s, int bits) {
+// The decoded picture as packed RGB24 or RGB48 (CV_8UC3 / CV_16UC3), in the stream's
+// scratch buffer (valid until its next call).
+const cv::Mat& toRgb(Stream& s, int bits) {
   const AVFrame& f = *s.frame;
   if (f.width != s.size.width || f.height != s.size.height)
     throw ioError(s.path, s.next - 1, "picture is " + sizeText({f.width, f.height}) +
@@ -298,27 +300,26 @@ cv::Mat toRgb(Stream& s, int bits) {
   const AVPixelFormat src = AVPixelFormat(f.format);
   const AVPixelFormat dst = rgbFormat(bits);
   s.scale.reset(sws_getCachedContext(s.scale.release(), f.width, f.height, src, f.width, f.height,
-                                     dst, SWS_BILINEAR | SWS_ACCURATE_RND, nullptr, nullptr, nullptr));
+                                     dst, SWS_BILINEAR, nullptr, nullptr, nullptr));
   if (!s.scale) throw ioError(s.path, s.next - 1, std::string("cannot convert pixels from ") +
                                                        av_get_pix_fmt_name(src));
   const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(src);
   if (d && !(d->flags & AV_PIX_FMT_FLAG_RGB) && d->nb_components >= 3) setConversionColor(s.scale.get(), f);
-  cv::Mat rgb(f.height, f.width, bits > 8 ? CV_16UC3 : CV_8UC3);
+  cv::Mat& rgb = s.rgb;
+  rgb.create(f.height, f.width, bits > 8 ? CV_16UC3 : CV_8UC3);
   uint8_t* dstData[4] = {rgb.data, nullptr, nullptr, nullptr};
   int dstStride[4] = {int(rgb.step[0]), 0, 0, 0};
   sws_scale(s.scale.get(), f.data, f.linesize, 0, f.height, dstData, dstStride);
   return rgb;
 }
 
-cv::Mat colorFromRgb(const cv::Mat& rgb) {
-  cv::Mat out;
+void colorFromRgb(const cv::Mat& rgb, cv::Mat& out) {
   rgb.convertTo(out, CV_32F, rgb.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0);
-  return out;
 }
 
 // The red channel as integer codes 0..2^bits-1.
-cv::Mat depthFromRgb(const cv::Mat& rgb, int bits) {
-  cv::Mat r, out;
+void depthFromRgb(const cv::Mat& rgb, int bits, cv::Mat& out) {
+  cv::Mat r;
   cv::extractChannel(rgb, r, 0);
   if (rgb.depth() == CV_16U)
     r.convertTo(out, CV_32F, double((1 << bits) - 1) / 65535.0);
@@ -330,15 +331,42 @@ cv::Mat depthFromRgb(const cv::Mat& rgb, int bits) {
       for (int x = 0; x < out.cols; ++x) p[x] = std::nearbyint(p[x]);
     }
   }
-  return out;
+}
+
+// A planar YUV picture (native endian) whose luma is the depth: FFmpeg's YUV formats with
+// their Y plane first.
+bool isPlanarYuv(AVPixelFormat f) {
+  const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(f);
+  return d && d->nb_components >= 3 && (d->flags & AV_PIX_FMT_FLAG_PLANAR) &&
+         !(d->flags & (AV_PIX_FMT_FLAG_RGB | AV_PIX_FMT_FLAG_BE | AV_PIX_FMT_FLAG_FLOAT |
+                       AV_PIX_FMT_FLAG_PAL)) &&
+         d->comp[0].plane == 0;
+}
+
+// The luma of a YUV depth picture as full-range codes 0..2^bits-1: limited-range luma
+// (16..235 at 8 bits, scaled by 2^(bits-8) above) is expanded and rounded, as the red channel
+// of the RGB conversion of a grey picture would be, without converting the chroma.
+void depthFromLuma(const AVFrame& f, int bits, cv::Mat& out) {
+  const bool wide = bits > 8;
+  cv::Mat plane(f.height, f.width, wide ? CV_16U : CV_8U, f.data[0], size_t(f.linesize[0]));
+  if (f.color_range == AVCOL_RANGE_JPEG) {
+    plane.convertTo(out, CV_32F);
+    return;
+  }
+  const double unit = double(1 << (bits - 8)), top = double((1 << bits) - 1);
+  const double scale = top / (219.0 * unit), offset = -16.0 * unit * scale;
+  plane.convertTo(out, CV_32F, scale, offset);
+  for (int y = 0; y < out.rows; ++y) {
+    float* p = out.ptr<float>(y);
+    for (int x = 0; x < out.cols; ++x) p[x] = std::clamp(std::nearbyint(p[x]), 0.0f, float(top));
+  }
 }
 
 // A grey picture's samples as coded (8 or 9-16 bits, native endian planes).
-cv::Mat depthFromGrey(const AVFrame& f) {
+void depthFromGrey(const AVFrame& f, cv::Mat& out) {
   const bool wide = ffmpeg::pixelBits(AVPixelFormat(f.format)) > 8;
-  cv::Mat plane(f.height, f.width, wide ? CV_16U : CV_8U, f.data[0], size_t(f.linesize[0])), out;
+  cv::Mat plane(f.height, f.width, wide ? CV_16U : CV_8U, f.data[0], size_t(f.linesize[0]));
   plane.convertTo(out, CV_32F);
-  return out;
 }
 
 }  // namespace
@@ -451,26 +479,29 @@ bool VideoReader::read(Frame& out, int& index) {
   index = m.color.next;
   if (!m.color.decodeWanted()) return false;
   const int bits = m.info.bits;
-  out = Frame{};
   out.colorChannels = {"R", "G", "B"};
   out.transfer = Transfer::SRGB;
+  out.attributes.clear();
   if (m.separateDepth()) {
     if (!m.depth.decodeWanted())
       throw ioError(m.depth.path, index, "depth video ended before the color video");
-    out.color = colorFromRgb(toRgb(m.color, bits));
-    if (isGrey(AVPixelFormat(m.depth.frame->format)))
-      out.depth = depthFromGrey(*m.depth.frame);
+    colorFromRgb(toRgb(m.color, bits), out.color);
+    const AVPixelFormat depthFormat = AVPixelFormat(m.depth.frame->format);
+    if (isGrey(depthFormat))
+      depthFromGrey(*m.depth.frame, out.depth);
+    else if (isPlanarYuv(depthFormat))
+      depthFromLuma(*m.depth.frame, m.depthBits, out.depth);
     else
-      out.depth = depthFromRgb(toRgb(m.depth, m.depthBits), m.depthBits);
+      depthFromRgb(toRgb(m.depth, m.depthBits), m.depthBits, out.depth);
     av_frame_unref(m.depth.frame.get());
   } else {
-    const cv::Mat whole = toRgb(m.color, bits);
+    const cv::Mat& whole = toRgb(m.color, bits);
     const cv::Size c = m.colorSize;
     const cv::Rect depthRect = m.packed == PackedDepth::SideBySide
                                    ? cv::Rect(c.width, 0, c.width, c.height)
                                    : cv::Rect(0, c.height, c.width, c.height);
-    out.color = colorFromRgb(whole(cv::Rect(0, 0, c.width, c.height)));
-    out.depth = depthFromRgb(whole(depthRect), bits);
+    colorFromRgb(whole(cv::Rect(0, 0, c.width, c.height)), out.color);
+    depthFromRgb(whole(depthRect), bits, out.depth);
   }
   av_frame_unref(m.color.frame.get());
   if (out.depth.size() != out.color.size())

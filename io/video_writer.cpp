@@ -205,7 +205,7 @@ void VideoWriter::Impl::openEncoder() {
     av_dict_set(&video->metadata, "stereo_mode", mode, 0);
 
   scale.reset(sws_getContext(size.width, size.height, wide ? AV_PIX_FMT_RGB48 : AV_PIX_FMT_RGB24,
-                             size.width, size.height, pix, SWS_BILINEAR | SWS_ACCURATE_RND,
+                             size.width, size.height, pix, SWS_BILINEAR,
                              nullptr, nullptr, nullptr));
   if (!scale) throw fileError(path, std::string("cannot convert RGB to ") + av_get_pix_fmt_name(pix));
   if (!rgb)
@@ -339,6 +339,7 @@ VideoWriter::VideoWriter(const std::string& path, cv::Size size, const VideoWrit
     throw fileError(path, "FFmpeg writes no container for the extension \"" +
                               target.extension().string() + "\"");
   m.oc.reset(raw);
+  m.oc->flags |= AVFMT_FLAG_BITEXACT;  // no random ids or version strings: same input, same bytes
   m.tmp = tempSibling(target);
   try {
     m.openEncoder();

@@ -101,29 +101,27 @@ inline float clamp01(float v) { return v > 0 ? (v < 1 ? v : 1) : 0; }
 
 }  // namespace
 
-cv::Mat sideBySide(const cv::Mat& left, const cv::Mat& right, bool half) {
+cv::Mat sideBySide(const cv::Mat& left, const cv::Mat& right, bool half, cv::Mat out) {
   requirePair(left, right, "sideBySide");
   if (!half) {
-    cv::Mat out;
     cv::hconcat(left, right, out);
     return out;
   }
   const int w = (left.cols + 1) / 2;
-  cv::Mat out(left.rows, 2 * w, left.type());
+  out.create(left.rows, 2 * w, left.type());
   squeezeColumnsInto(left, out.colRange(0, w));
   squeezeColumnsInto(right, out.colRange(w, 2 * w));
   return out;
 }
 
-cv::Mat topBottom(const cv::Mat& left, const cv::Mat& right, bool half) {
+cv::Mat topBottom(const cv::Mat& left, const cv::Mat& right, bool half, cv::Mat out) {
   requirePair(left, right, "topBottom");
   if (!half) {
-    cv::Mat out;
     cv::vconcat(left, right, out);
     return out;
   }
   const int h = (left.rows + 1) / 2;
-  cv::Mat out(2 * h, left.cols, left.type());
+  out.create(2 * h, left.cols, left.type());
   squeezeRowsInto(left, out.rowRange(0, h));
   squeezeRowsInto(right, out.rowRange(h, 2 * h));
   return out;

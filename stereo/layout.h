@@ -14,11 +14,13 @@ namespace s3d {
 // for an odd W the last column has no partner and is copied unaveraged. The output is
 // 2 * ceil(W/2) x H: one eye's width for an even W, W + 1 for an odd W (so that each eye
 // is exactly one half of the frame, as side-by-side decoders split it).
-cv::Mat sideBySide(const cv::Mat& left, const cv::Mat& right, bool half);
+// `out`: a buffer to write into when it has the output's size and type (else a new one);
+// it must not share memory with the eyes.
+cv::Mat sideBySide(const cv::Mat& left, const cv::Mat& right, bool half, cv::Mat out = {});
 
 // Left above right, as sideBySide with rows for columns: full W x 2H; half W x 2*ceil(H/2),
 // row j of each eye the mean of rows 2j and 2j+1, an odd last row copied.
-cv::Mat topBottom(const cv::Mat& left, const cv::Mat& right, bool half);
+cv::Mat topBottom(const cv::Mat& left, const cv::Mat& right, bool half, cv::Mat out = {});
 
 // Red-cyan anaglyph by Dubois' least-squares projection (E. Dubois, "A projection method to
 // generate anaglyph stereo images", ICASSP 2001): out = clamp(ML * left + MR * right, 0, 1)

@@ -147,8 +147,8 @@ void packLayout(ConvertedFrame& f, Layout layout) {
     // Full-size packing is a concatenation: into the reused buffer, same values as stereo's.
     case Layout::Sbs: cv::hconcat(pair, 2, f.packed); break;
     case Layout::Tb: cv::vconcat(pair, 2, f.packed); break;
-    case Layout::SbsHalf: f.packed = sideBySide(left, right, true); break;
-    case Layout::TbHalf: f.packed = topBottom(left, right, true); break;
+    case Layout::SbsHalf: f.packed = sideBySide(left, right, true, f.packed); break;
+    case Layout::TbHalf: f.packed = topBottom(left, right, true, f.packed); break;
     case Layout::Anaglyph:
       f.packed = anaglyphDubois(linearRgb(left, f.input.transfer), linearRgb(right, f.input.transfer));
       break;

@@ -12,6 +12,7 @@ namespace s3d::cli {
 
 cv::Mat rgbChannels(const cv::Mat& color) {
   CV_Assert(color.depth() == CV_32F && color.channels() >= 1);
+  if (color.channels() == 3) return color;  // already R, G, B: no copy
   std::vector<cv::Mat> planes;
   cv::split(color, planes);
   if (planes.size() < 3) planes = {planes[0], planes[0], planes[0]};
@@ -23,6 +24,7 @@ cv::Mat rgbChannels(const cv::Mat& color) {
 
 cv::Mat linearRgb(const cv::Mat& color, Transfer transfer) {
   cv::Mat rgb = rgbChannels(color);
+  if (rgb.data == color.data) rgb = rgb.clone();  // converted in place below
   if (transfer == Transfer::SRGB)
     rgb.forEach<cv::Vec3f>([](cv::Vec3f& p, const int*) {
       for (int c = 0; c < 3; ++c) p[c] = srgbToLinear(p[c]);
@@ -49,16 +51,21 @@ void encodeDisplay(const cv::Mat& rgb, cv::Mat& out, bool encode, float scale) {
 
 }  // namespace
 
-cv::Mat displayPreview(const cv::Mat& color, Transfer transfer, int depth) {
+void displayPreviewInto(const cv::Mat& color, Transfer transfer, int depth, cv::Mat& out) {
   const cv::Mat rgb = rgbChannels(color);
   const bool encode = transfer == Transfer::Linear;
   if (depth == CV_16U) {
-    cv::Mat out(rgb.size(), CV_16UC3);
+    out.create(rgb.size(), CV_16UC3);
     encodeDisplay<uint16_t>(rgb, out, encode, 65535.0f);
-    return out;
+  } else {
+    out.create(rgb.size(), CV_8UC3);
+    encodeDisplay<uint8_t>(rgb, out, encode, 255.0f);
   }
-  cv::Mat out(rgb.size(), CV_8UC3);
-  encodeDisplay<uint8_t>(rgb, out, encode, 255.0f);
+}
+
+cv::Mat displayPreview(const cv::Mat& color, Transfer transfer, int depth) {
+  cv::Mat out;
+  displayPreviewInto(color, transfer, depth, out);
   return out;
 }
 

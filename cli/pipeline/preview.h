@@ -11,7 +11,8 @@
 namespace s3d::cli {
 
 // CV_32FC3 R, G, B: the first three channels of a CV_32FC(n) image; a one- or two-channel
-// (grey, grey + alpha) image has its first channel replicated.
+// (grey, grey + alpha) image has its first channel replicated; a three-channel image is
+// returned as it is (sharing its data).
 cv::Mat rgbChannels(const cv::Mat& color);
 
 // CV_32FC3 linear RGB of `color` (CV_32FC(n)) whose values follow `transfer`.
@@ -20,6 +21,8 @@ cv::Mat linearRgb(const cv::Mat& color, Transfer transfer);
 // CV_8UC3 (depth CV_16U: CV_16UC3) sRGB-encoded display image of `color` (CV_32FC(n)), see
 // the file comment.
 cv::Mat displayPreview(const cv::Mat& color, Transfer transfer, int depth = CV_8U);
+// The same into `out` (reused when it has the size and type).
+void displayPreviewInto(const cv::Mat& color, Transfer transfer, int depth, cv::Mat& out);
 
 // CV_8UC1 preview of a source depth plane (CV_32F, stored values as `enc` describes), near
 // bright: decoded with the rig, then stereo's depthPreview of the planar depth; for the

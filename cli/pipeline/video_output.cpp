@@ -79,10 +79,10 @@ void prepareVideoPicture(ConvertedFrame& f, Layout layout, bool wide) {
   const auto start = Clock::now();
   const int depth = wide ? CV_16U : CV_8U;
   if (layout == Layout::Separate)
-    f.display = displayPreview(f.eyes.at(0).color, f.input.transfer, depth);
+    displayPreviewInto(f.eyes.at(0).color, f.input.transfer, depth, f.display);
   else  // the anaglyph is linear RGB; the other layouts keep the eyes' transfer
-    f.display = displayPreview(f.packed, layout == Layout::Anaglyph ? Transfer::Linear
-                                                                     : f.input.transfer, depth);
+    displayPreviewInto(f.packed, layout == Layout::Anaglyph ? Transfer::Linear : f.input.transfer,
+                       depth, f.display);
   f.times.convertMs += msSince(start);
 }
 
