@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <string_view>
 
@@ -125,6 +126,33 @@ std::vector<int> parseFrames(const std::string& text) {
     rest.remove_prefix(comma + 1);
   }
   return frames;
+}
+
+std::string formatFrames(const std::vector<int>& frames) {
+  std::string text;
+  for (size_t i = 0; i < frames.size();) {
+    // The longest steady run from i (the step must fit an int to be read back).
+    long long step = 0;
+    size_t end = i + 1;
+    if (i + 1 < frames.size()) {
+      step = static_cast<long long>(frames[i + 1]) - frames[i];
+      if (step > 0 && step <= std::numeric_limits<int>::max())
+        while (++end < frames.size() && static_cast<long long>(frames[end]) - frames[end - 1] == step) {
+        }
+    }
+    if (!text.empty()) text += ',';
+    const size_t length = end - i;
+    if ((step == 1 && length >= 2) || (step > 1 && length >= 3)) {
+      // Appended piecewise: GCC 12 warns falsely on "x" + std::string.
+      text.append(std::to_string(frames[i])).append("-").append(std::to_string(frames[end - 1]));
+      if (step > 1) text.append("x").append(std::to_string(step));
+      i = end;
+    } else {
+      text += std::to_string(frames[i]);
+      ++i;
+    }
+  }
+  return text;
 }
 
 bool hasFrameField(const std::string& pattern) {

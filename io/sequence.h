@@ -16,6 +16,11 @@ namespace s3d {
 // Throws std::invalid_argument with the offending text for anything else (B < A, step <= 0).
 std::vector<int> parseFrames(const std::string& text);
 
+// The frames as parseFrames reads them back, in their order: steady runs become "A-B" (step 1,
+// two frames or more) or "A-BxS" (three or more), the rest single numbers, comma-separated
+// ("1-12,14,20-40x5"). Empty for no frames.
+std::string formatFrames(const std::vector<int>& frames);
+
 // True when the pattern holds a frame-number field ('#' run or %d / %0Nd).
 bool hasFrameField(const std::string& pattern);
 

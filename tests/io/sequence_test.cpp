@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace s3d {
 namespace {
@@ -48,6 +51,24 @@ TEST(ParseFrames, RejectsMalformedTextNamingIt) {
           << e.what();
     }
   }
+}
+
+TEST(FormatFrames, WritesStepRunsThatParseFramesReadsBack) {
+  const std::vector<std::pair<Frames, std::string>> cases = {
+      {{7}, "7"},
+      {{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 14}, "1-12,14"},
+      {{1, 3, 5, 7, 8}, "1-7x2,8"},
+      {{1, 3}, "1,3"},
+      {{5, 4, 3}, "5,4,3"},
+      {{-3, -2, -1}, "-3--1"},
+      {{1, 1, 2}, "1,1-2"},
+      {{std::numeric_limits<int>::min(), 0, std::numeric_limits<int>::max()}, "-2147483648,0,2147483647"},
+  };
+  for (const auto& [frames, text] : cases) {
+    EXPECT_EQ(formatFrames(frames), text);
+    EXPECT_EQ(parseFrames(formatFrames(frames)), frames) << text;
+  }
+  EXPECT_EQ(formatFrames({}), "");
 }
 
 TEST(ExpandPattern, PadsEachHashRunToItsLength) {
