@@ -2,7 +2,9 @@
 // eyes out in the chosen layout (image files or a video), through the batch pipeline:
 // progress, a run summary, --resume, --keep-going and --chunk for a render farm.
 // Exit codes: 0 every frame done, 1 an error stopped the run (main prints it), 2 some frames
-// failed under --keep-going (each reported) and the others are done.
+// failed under --keep-going (each reported) and the others are done, 130 / 143 SIGINT / SIGTERM
+// ended the run early (pipeline/interrupt.h: the frames in flight are finished, nothing
+// half-written is left, --resume continues).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +23,7 @@
 #include "cli/pipeline/diagnostics_output.h"
 #include "cli/pipeline/frame_input.h"
 #include "cli/pipeline/frame_job.h"
+#include "cli/pipeline/interrupt.h"
 #include "cli/pipeline/overlay_stage.h"
 #include "cli/pipeline/pipeline.h"
 #include "cli/pipeline/progress.h"
@@ -243,31 +246,58 @@ PipelineOptions pipelineOptions(const ConvertOptions& o, const RunSummary& summa
   popts.keepGoing = o.keepGoing;
   popts.toEnd = plan.toEnd;
   popts.firstUnlisted = selected.empty() ? 0 : selected.back() + 1;
+  popts.interrupted = interrupted;
   return popts;
 }
 
-// Ends the run: closes the video (a stopped run leaves none), writes --stats and --summary,
-// prints the summary, and rethrows the error that stopped the run. Returns the exit code.
+// The line an interrupted run ends with: the signal, what is done and how to go on.
+void printInterrupted(const ConvertOptions& o, const RunSummary& summary, bool videoOut) {
+  const PipelineResult& p = summary.pipeline;
+  std::string line = "s3d: interrupted by " + signalName(p.interruptedBy) + " after " + std::to_string(p.done) +
+                     " of " + std::to_string(summary.selected - summary.skipped) + " frames";
+  if (videoOut)
+    line += ": no video written (its unfinished file is removed); run again to convert it";
+  else
+    line += " (" + (p.done ? formatFrames(p.doneFrames) + " done, " : std::string()) + std::to_string(p.notRun) +
+            " not run; every file written is whole); " +
+            (o.temporal.any() ? "run again to convert it (--resume cannot rebuild the temporal state)"
+                              : "--resume converts the rest");
+  std::fprintf(stderr, "%s\n", line.c_str());
+  std::fflush(stderr);
+}
+
+// Ends the run: closes the video (a stopped or interrupted run leaves none: the writer,
+// dropped unclosed, removes its temporary file), writes --stats and --summary, prints the
+// summary, and rethrows the error that stopped the run. Returns the exit code.
 int finishRun(const ConvertOptions& o, RunSummary& summary, std::optional<VideoOutput>& video,
               const nlohmann::json& frameStats, const std::vector<int>& toConvert, bool chatty,
               std::chrono::steady_clock::time_point started) {
   const PipelineResult& result = summary.pipeline;
   const bool stopped = !result.failures.empty() && !o.keepGoing;
-  if (video && !stopped) video->close();
+  const bool videoOut = video.has_value();
+  if (video && !stopped && !result.interruptedBy) video->close();
+  video.reset();
   if (!stopped && !o.statsPath.empty() && !frameStats.empty())
     writeJsonFile(o.statsPath, {{"frames", frameStats}}, frameStats.back()["frame"].get<int>());
-  summary.exitCode = stopped ? 1 : result.failures.empty() ? 0 : 2;
+  summary.exitCode = stopped                 ? 1
+                     : result.interruptedBy ? interruptExitCode(result.interruptedBy)
+                     : result.failures.empty() ? 0
+                                               : 2;
   summary.wallS = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   summary.peakRssBytes = peakRssBytes();
   if (!o.summaryPath.empty())
     writeJsonFile(o.summaryPath, runSummaryJson(summary), toConvert.empty() ? 0 : toConvert.back());
   if (chatty) printRunSummary(summary, stderr);
   if (stopped) std::rethrow_exception(result.failures.front().error);
+  if (result.interruptedBy) printInterrupted(o, summary, videoOut);
   return summary.exitCode;
 }
 
 int runConvert(ConvertOptions& o) {
   const auto started = std::chrono::steady_clock::now();
+  // From here on SIGINT / SIGTERM end the run between frames; declared first, so it outlives
+  // the video output (whose temporary an interruption removes).
+  const InterruptScope interruptScope;
   const auto threadLimit = limitThreads(o.stereo);
   validateStereoOptions(o.stereo);
   FramePlan plan = planFrames(o.stereo);
@@ -307,7 +337,8 @@ Command addConvertCommand(CLI::App& root) {
       "convert",
       "Synthesize stereo eyes from color + depth frames (images, sequences or video).\n"
       "Exit codes: 0 all frames done, 1 an error stopped the run, 2 some frames failed "
-      "(--keep-going)");
+      "(--keep-going), 130 / 143 SIGINT / SIGTERM stopped it after the frames in flight (--resume "
+      "continues)");
   addStereoOptions(*app, o->stereo);
   addTemporalOptions(*app, o->temporal);
   addOverlayOptions(*app, o->overlay);

@@ -9,7 +9,8 @@
 // true eyes also get their finished left.####.png and right.####.png. Frames are rendered in order: exposure adapts from frame to
 // frame, starting at the first frame rendered. Shadows (cascades, mask, proxies, lightmaps)
 // are on and run where the scene has what they need; post effects are opt-in; --explain
-// prints each frame's passes with why they ran or not and their times.
+// prints each frame's passes with why they ran or not and their times. SIGINT / SIGTERM end the
+// run between frames (pipeline/interrupt.h): the frames rendered are whole, exit 130 / 143.
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include "cli/commands/clip_frames.h"
 #include "cli/commands/commands.h"
 #include "cli/commands/stereo_flags.h"
+#include "cli/pipeline/interrupt.h"
 #include "cli/pipeline/render_output.h"
 #include "cli/pipeline/render_setup.h"
 #include "cli/pipeline/stereo_stage.h"
@@ -53,6 +55,18 @@ struct RenderOptions {
   std::string probeCache = defaultProbeCacheDir().string();  // empty: no cache
 };
 
+// Asked before frames[next]: after SIGINT / SIGTERM prints what is done (frames before `next`,
+// each with all its files) and returns the exit code; 0 to go on.
+int interruptedBefore(const std::vector<int>& frames, std::size_t next) {
+  const int signal = interrupted();
+  if (!signal) return 0;
+  const std::string done = next ? formatFrames({frames.begin(), frames.begin() + std::ptrdiff_t(next)}) : "none";
+  std::fflush(stdout);
+  std::fprintf(stderr, "s3d: interrupted by %s after %zu of %zu frames (%s rendered, %zu not; every file written is whole)\n",
+               signalName(signal).c_str(), next, frames.size(), done.c_str(), frames.size() - next);
+  return interruptExitCode(signal);
+}
+
 // The frame's passes, with the stereo stage (when it ran) at its cut.
 void printExplain(int frame, const RenderedFrame& rf, const StereoStage* stage, PostCut cut) {
   std::string text;
@@ -82,7 +96,9 @@ int runSplitScreen(const RenderOptions& o, const Scene& scene, const SceneMeshes
   SplitFrame sf;
   std::array<SplitFrame, 2> eyes;
   StereoStage stage;
-  for (int frame : frames) {
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (const int code = interruptedBefore(frames, i)) return code;
+    const int frame = frames[i];
     renderSplitFrame(sf, scene, meshes, frame, settings, adaptation, &lighting, o.viewports);
     writeDisplayFrame(dir, "display", sf.post.result.display, frame);
     double eyesMs = 0;
@@ -126,6 +142,9 @@ int runSplitScreen(const RenderOptions& o, const Scene& scene, const SceneMeshes
 }
 
 int runRender(const RenderOptions& o) {
+  // SIGINT / SIGTERM from here on end the run before the next frame (the setup, with its cache
+  // writes, completes first).
+  const InterruptScope interruptScope;
   const auto threadLimit = limitThreads(o.threads);
   const Scene scene = loadClip(o.clip);
   const std::vector<int> frames = clipFrames(o.framesText, scene, o.clip);
@@ -152,7 +171,9 @@ int runRender(const RenderOptions& o) {
   RenderedFrame rf;
   std::vector<EyeResult> synth;
   StereoStage stage;
-  for (int frame : frames) {
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (const int code = interruptedBefore(frames, i)) return code;
+    const int frame = frames[i];
     const auto start = std::chrono::steady_clock::now();
     renderFrame(rf, scene, meshes, frame, settings, adaptation, &lighting);
     const cv::Mat centerRadiance = writeRenderedFrame(dir, rf, scene, settings);

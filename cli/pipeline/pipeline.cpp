@@ -86,8 +86,9 @@ class PipelineRun {
                                            [this](Slot* s) { return convert(s); }) &
             tbb::make_filter<Slot*, void>(tbb::filter_mode::serial_in_order,
                                           [this](Slot* s) { write(s); }));
-    // Listed frames never read because the run stopped.
-    if (stopped_ && nextPosition_ < frames_.size()) result_.notRun += frames_.size() - nextPosition_;
+    // Listed frames never read because the run stopped or was interrupted.
+    if ((stopped_ || result_.interruptedBy) && nextPosition_ < frames_.size())
+      result_.notRun += frames_.size() - nextPosition_;
     return std::move(result_);
   }
 
@@ -114,13 +115,21 @@ class PipelineRun {
   }
 
   // Serial, in order: the next frame in a free slot, or a stop at the end of the list, the
-  // end of the input, or after a stopping failure.
+  // end of the input, after a stopping failure, or at an interruption (asked only when there
+  // is a frame left to read: a run whose last frame is read is not cut short).
   Slot* read(tbb::flow_control& fc) {
     const size_t position = nextPosition_;
     const bool listed = position < frames_.size();
     if (inputEnded_ || (!listed && !options_.toEnd) || stoppedBefore(position)) {
       fc.stop();
       return nullptr;
+    }
+    if (options_.interrupted) {
+      if (const int signal = options_.interrupted()) {
+        result_.interruptedBy = signal;
+        fc.stop();
+        return nullptr;
+      }
     }
     std::unique_ptr<Slot> s = pool_.take();
     s->position = position;
@@ -166,6 +175,7 @@ class PipelineRun {
 
   void recordDone(const Slot& s) {
     ++result_.done;
+    result_.doneFrames.push_back(s.f.frame);
     result_.totals.readMs += s.f.times.readMs;
     result_.totals.convertMs += s.f.times.convertMs;
     result_.totals.writeMs += s.f.times.writeMs;

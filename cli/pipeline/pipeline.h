@@ -9,6 +9,10 @@
 // yet written): a failing stage marks its frame, and the write stage, in frame order,
 // reports it. Without keepGoing the first failure stops the run: no frame after it is read
 // (or, already in flight, written), and every frame before it is complete.
+//
+// An interruption (options.interrupted, asked by the read stage before each frame) ends the
+// input as if the list ended there: the frames already read are converted and written, no
+// frame after them is read, and the result says which signal it was.
 
 #include <cstddef>
 #include <exception>
@@ -40,6 +44,9 @@ struct PipelineOptions {
   bool keepGoing = false;  // a failed frame is reported and skipped; the run goes on
   bool toEnd = false;      // after the list, go on reading frames firstUnlisted, +1, ... until
   int firstUnlisted = 0;   // read() returns false
+  // Asked before each frame is read: nonzero (the signal received) ends the input there.
+  // Empty: never interrupted.
+  std::function<int()> interrupted;
 };
 
 // Called in the write stage (serial, in frame order) after each frame: failure is null for
@@ -48,13 +55,16 @@ using FrameDone = std::function<void(const ConvertedFrame& f, const FrameFailure
 
 struct PipelineResult {
   size_t done = 0;
-  size_t notRun = 0;  // listed frames not converted because an earlier one stopped the run
+  std::vector<int> doneFrames;  // the done frames, in frame order
+  size_t notRun = 0;  // listed frames not converted because a failure or an interruption stopped the run
   std::vector<FrameFailure> failures;  // in frame order
   FrameTimes totals;                   // summed over done frames
+  int interruptedBy = 0;               // the signal that ended the input early, or 0
 };
 
 // Runs the stages over `frames` (processed in list order). Returns when every frame is
-// written, failed or (after a stopping failure) dropped; never throws for a frame's error.
+// written, failed, (after a stopping failure) dropped or (after an interruption) not read;
+// never throws for a frame's error.
 PipelineResult runPipeline(std::span<const int> frames, const PipelineStages& stages,
                            const PipelineOptions& options, const FrameDone& onDone);
 

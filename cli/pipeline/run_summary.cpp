@@ -2,7 +2,9 @@
 
 #include <sys/resource.h>
 
+#include "cli/pipeline/interrupt.h"
 #include "cli/pipeline/stats_json.h"
+#include "io/sequence.h"
 
 namespace s3d::cli {
 namespace {
@@ -39,6 +41,9 @@ nlohmann::json runSummaryJson(const RunSummary& s) {
   j["threads"] = s.threads;
   if (!s.chunk.empty()) j["chunk"] = s.chunk;
   j["exit_code"] = s.exitCode;
+  j["done_frames"] = formatFrames(p.doneFrames);
+  j["interrupted"] = p.interruptedBy != 0;
+  if (p.interruptedBy) j["signal"] = signalName(p.interruptedBy);
   if (!s.autoConvergence.empty()) {
     nlohmann::json ac = nlohmann::json::array();
     for (const auto& [frame, used] : s.autoConvergence) {

@@ -24,7 +24,8 @@ struct RunSummary {
   size_t maxInFlight = 0;
   int threads = 0;
   std::string chunk;            // "I/N", empty without --chunk
-  int exitCode = 0;             // 0 all done, 1 stopped by an error, 2 some frames failed
+  // 0 all done, 1 stopped by an error, 2 some frames failed, 128 + signal interrupted
+  int exitCode = 0;
   // With --auto-convergence: per done frame, in frame order, what it used.
   std::vector<std::pair<int, AutoConvergenceUsed>> autoConvergence;
 };
@@ -35,7 +36,9 @@ long long peakRssBytes();
 // Keys: frames {selected, done, skipped, failed, not_run}, failures [{frame, file, message}],
 // wall_s, fps, stages_ms {read, convert, write: {total, per_frame}} (wall time of each stage,
 // summed over done frames; stages of different frames overlap), peak_rss_bytes, peak_rss_mb,
-// max_in_flight, threads, chunk (when given), exit_code, and with --auto-convergence
+// max_in_flight, threads, chunk (when given), exit_code, done_frames (this run's written
+// frames as --frames text, e.g. "1-12,14"), interrupted (true when SIGINT or SIGTERM ended the
+// run early) with signal ("SIGINT", "SIGTERM"), and with --auto-convergence
 // auto_convergence [{frame, z_c | offset_px, frame_percentile, cut}].
 nlohmann::json runSummaryJson(const RunSummary& s);
 
