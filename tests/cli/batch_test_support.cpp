@@ -2,6 +2,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -50,13 +51,23 @@ nlohmann::json readJsonFile(const fs::path& p) {
   return nlohmann::json::parse(in);
 }
 
-pid_t startS3d(const std::string& args) {
-  const std::string cmd = "exec " + q(S3D_BINARY) + " " + args + " >/dev/null 2>&1";
+pid_t startS3d(const std::string& args, const fs::path& log) {
+  const std::string cmd = "exec " + q(S3D_BINARY) + " " + args + " >" + (log.empty() ? "/dev/null" : q(log)) + " 2>&1";
   const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t signals, none;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  sigemptyset(&none);
+  posix_spawnattr_setsigdefault(&attr, &signals);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
   pid_t pid = -1;
-  if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
-    return -1;
-  return pid;
+  const int failed = posix_spawn(&pid, "/bin/sh", nullptr, &attr, const_cast<char**>(argv), environ);
+  posix_spawnattr_destroy(&attr);
+  return failed ? -1 : pid;
 }
 
 void writeBarVideos(const fs::path& dir, int frames, int boxX, int boxStep) {

@@ -48,7 +48,9 @@ inline std::vector<std::string> eyeFileNames(const std::vector<int>& frames, con
   return names;
 }
 
-// `s3d args` started in the background with stdout/stderr to /dev/null; returns its pid.
-pid_t startS3d(const std::string& args);
+// `s3d args` started in the background with stdout and stderr to `log` (both; /dev/null when
+// empty), SIGINT and SIGTERM at their default and unblocked whatever the test runner set (so
+// that the signal tests signal a process that takes them); returns its pid, -1 on failure.
+pid_t startS3d(const std::string& args, const fs::path& log = {});
 
 }  // namespace s3d::test
