@@ -14,7 +14,8 @@
 set -euo pipefail
 
 # Mistakes in the submission exit 64 (EX_USAGE), apart from s3d's 0 (done), 1 (stopped by an
-# error) and 2 (some frames failed).
+# error), 2 (some frames failed) and 143 (SIGTERM, which Slurm sends before it kills a preempted
+# or requeued task: the frames in flight were finished, no temporary is left).
 fail() {
   echo "s3d-array: $*" >&2
   exit 64

@@ -2,9 +2,10 @@
 # Farm.SlurmArrayEqualsSingleRun: on a real single-node Slurm cluster (tests/farm/slurm_cluster.sh),
 # scripts/slurm/s3d-array.sbatch converts a sequence in chunks, one per array task, and
 #  1. the array's outputs are the single-process run's, file for file and byte for byte;
-#  2. a task stopped mid-chunk and requeued (scontrol requeue: Slurm kills it and runs it again)
-#     finishes its chunk with --resume: the frames it had written are kept, not rewritten, and the
-#     chunk's files are again byte-identical to the single run's.
+#  2. a task stopped mid-chunk and requeued (scontrol requeue: Slurm sends SIGTERM, which s3d
+#     ends on after its frames in flight, leaving no temporary, and runs it again) finishes its
+#     chunk with --resume: the frames it had written are kept, not rewritten, and the chunk's
+#     files are again byte-identical to the single run's.
 # Usage: slurm_array_test.sh PATH/TO/s3d. Exit 0 pass, 1 fail, 77 skip. It skips only where Slurm
 # cannot run at all: not root, or the packages missing and not installable (SLURM_TEST_INSTALL=0
 # forbids installing); tests/expected_skips.txt allows that skip. Where Slurm is installed, daemons
@@ -233,8 +234,12 @@ while read -r name inode mtime; do
   now=$(stat -c '%i %Y' "$out/$name")
   [ "$now" = "$inode $mtime" ] || fail "$name was rewritten after the requeue (--resume redid it)"
 done <<<"$before"
+# The requeue sent SIGTERM before SIGKILL: the first attempt finished its frames in flight and
+# ended by itself, leaving no temporary.
+grep -qF "s3d: interrupted by SIGTERM after" "$work"/logs/slurm-"${id}"_"$requeue_task".out ||
+  fail "the first attempt did not end on SIGTERM:"$'\n'"$(cat "$work"/logs/slurm-"${id}"_"$requeue_task".out)"
 leftovers=$(find "$out" -maxdepth 1 -name '.*' -type f -printf '%f ')
-[ -z "$leftovers" ] || say "note: the killed attempt left temporary files: $leftovers"
+[ -z "$leftovers" ] || fail "the attempt ended by SIGTERM left temporary files: $leftovers"
 say "part 2: the requeued task kept frames $kept_frames and wrote the rest; $want_count files equal the single run's"
 
 phase_done "checked outputs"

@@ -3,8 +3,8 @@
 # slurmctld and slurmd, its own key, socket, ports, config, state and logs, all in one folder,
 # so it touches nothing under /etc or /run and can run beside a system cluster. The settings work
 # on machines without systemd or cgroups (docs/farm.md, "The test cluster", says why each is
-# there); three let a requeued task restart within seconds: cred_expire=5, sched_interval=1,
-# KillWait=2.
+# there); two let a requeued task restart within seconds: cred_expire=5, sched_interval=1
+# (KillWait=10, SIGTERM to SIGKILL, is never waited out: s3d ends by itself on SIGTERM).
 #
 # Sourced (functions; every client call has a timeout, every wait a deadline):
 #   slurm_cluster_usable            0 if the cluster can run here (installs the packages when root
@@ -149,7 +149,7 @@ SelectTypeParameters=CR_Core
 SchedulerParameters=batch_sched_delay=0,sched_min_interval=0,sched_interval=1
 ReturnToService=2
 MinJobAge=300
-KillWait=2
+KillWait=10
 MailProg=/bin/true
 AccountingStorageType=accounting_storage/none
 JobAcctGatherType=jobacct_gather/none
