@@ -13,6 +13,7 @@ else
     cmake g++ ninja-build pkg-config
     libtbb-dev libopencv-dev libopenimageio-dev openimageio-tools libopenexr-dev openexr
     libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
+    libavformat-dev libavcodec-dev libavutil-dev libswscale-dev ffmpeg
   )
 fi
 
