@@ -17,6 +17,7 @@
 #include "cli/pipeline/compare_input.h"
 #include "cli/pipeline/diagnostics_output.h"
 #include "cli/pipeline/error_classes.h"
+#include "cli/pipeline/output_paths.h"
 #include "cli/pipeline/stats_json.h"
 #include "io/sequence.h"
 #include "stereo/image_metrics.h"
@@ -122,10 +123,41 @@ void checkOptions(const CompareOptions& o) {
   if (!(o.peak > 0) || !std::isfinite(o.peak)) throw OptionError("--peak must be finite and > 0");
 }
 
+// The pixel-class file of `frame`: --classes, or the holes image in --diagnostics; empty: none.
+std::string classesFile(const CompareOptions& o, int frame) {
+  if (!o.classes.empty()) return expand(o.classes, frame, o);
+  if (!o.diagnosticsDir.empty()) return diagnosticPath(o.diagnosticsDir, o.view + ".holes", o.framesGiven, frame, "png");
+  return "";
+}
+
+// Refuses --json or --heatmap on an input (SYNTH, TRUTH, the classes, --mask) of any frame,
+// and --heatmap equal to --json (output_paths.h). Throws OptionError.
+void checkCompareFiles(const CompareOptions& o, const std::vector<int>& frames) {
+  auto number = [&o](int frame) { return o.framesGiven ? std::optional<int>(frame) : std::nullopt; };
+  RunFiles files;
+  files.frames = frames;
+  files.frameInputs = [&](int frame) {
+    std::vector<RunFile> list = {{expand(o.synth, frame, o), "SYNTH", number(frame)},
+                                 {expand(o.truth, frame, o), "TRUTH", number(frame)}};
+    if (const std::string classes = classesFile(o, frame); !classes.empty())
+      list.push_back({classes, o.classes.empty() ? "--diagnostics" : "--classes", number(frame)});
+    if (!o.mask.empty()) list.push_back({expand(o.mask, frame, o), "--mask", number(frame)});
+    return list;
+  };
+  if (!o.json.empty()) files.outputs.push_back({o.json, "--json", std::nullopt});
+  files.frameOutputs = [&](int frame) {
+    std::vector<RunFile> list;
+    if (!o.heatmap.empty()) list.push_back({expand(o.heatmap, frame, o), "--heatmap", number(frame)});
+    return list;
+  };
+  checkRunFiles(files);
+}
+
 int runCompare(const CompareOptions& o) {
   checkOptions(o);
   const bool sequence = o.framesGiven;
   const std::vector<int> frames = sequence ? o.frames : std::vector<int>{0};
+  checkCompareFiles(o, frames);  // before the first heat map
   const CompareScale scale = o.linear ? CompareScale::Linear : CompareScale::Display;
   const double peak = 1;  // toCompareScale maps both scales to [0, 1]
 
@@ -155,11 +187,7 @@ int runCompare(const CompareOptions& o) {
     const cv::Mat b = toCompareScale(truth, scale, exposure, o.peak, res.truthPath, frame);
 
     cv::Mat classes, visible;
-    if (!o.classes.empty())
-      classes = readPixelClasses(expand(o.classes, frame, o), a.size(), frame);
-    else if (!o.diagnosticsDir.empty())
-      classes = readPixelClasses(diagnosticPath(o.diagnosticsDir, o.view + ".holes", sequence, frame, "png"),
-                                 a.size(), frame);
+    if (const std::string file = classesFile(o, frame); !file.empty()) classes = readPixelClasses(file, a.size(), frame);
     if (!o.mask.empty()) visible = readVisibleMask(expand(o.mask, frame, o), a.size(), frame);
 
     const ErrorMaps maps = errorMaps(a, b, peak);

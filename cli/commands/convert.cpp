@@ -21,6 +21,7 @@
 #include "cli/pipeline/diagnostics_output.h"
 #include "cli/pipeline/frame_input.h"
 #include "cli/pipeline/frame_job.h"
+#include "cli/pipeline/output_paths.h"
 #include "cli/pipeline/overlay_stage.h"
 #include "cli/pipeline/pipeline.h"
 #include "cli/pipeline/progress.h"
@@ -146,18 +147,57 @@ ReprojectSettings reprojectSettings(const ConvertOptions& o) {
   return settings;
 }
 
-// The frames this run converts, after --frames and --chunk. A video without --frames lists
-// the frames its container reports; toEnd stays set (read on past an estimate that was
-// short) unless a chunk needs the list to be final.
-std::vector<int> selectedFrames(const ConvertOptions& o, FramePlan& plan, const FrameInput& input) {
-  std::vector<int> frames = plan.frames;
-  if (plan.toEnd) {
-    frames.resize(static_cast<size_t>(std::max(input.videoFrameCount(), 0)));
-    std::iota(frames.begin(), frames.end(), 0);
-    if (o.chunk) plan.toEnd = false;
-  }
-  if (o.chunk) frames = chunkFrames(frames, *o.chunk);
+// The frames of the run before --chunk: --frames, or without it a video's frames as its
+// container lists them (toEnd stays set: read on past an estimate that was short).
+std::vector<int> plannedFrames(const FramePlan& plan, const FrameInput& input) {
+  if (!plan.toEnd) return plan.frames;
+  std::vector<int> frames(static_cast<size_t>(std::max(input.videoFrameCount(), 0)));
+  std::iota(frames.begin(), frames.end(), 0);
   return frames;
+}
+
+// The frames this run converts: the planned ones, or --chunk's share of them (a chunk needs
+// the list to be final, so it does not read on past it).
+std::vector<int> selectedFrames(const ConvertOptions& o, FramePlan& plan, const std::vector<int>& planned) {
+  if (!o.chunk) return planned;
+  plan.toEnd = false;
+  return chunkFrames(planned, *o.chunk);
+}
+
+// Refuses an output that is an input or another output (output_paths.h), over the whole
+// planned range, so that every chunk of a farm run decides alike. Runs before anything is
+// written. Throws OptionError.
+void checkConvertFiles(const ConvertOptions& o, const FramePlan& plan, const OutputChoice& out,
+                       const std::vector<int>& planned) {
+  const std::optional<int> noFrame;
+  auto number = [&plan](int frame) { return plan.sequence ? std::optional<int>(frame) : std::nullopt; };
+  const bool overlayPerFrame = o.overlay.any() && hasFrameField(o.overlay.path);
+  RunFiles files;
+  files.frames = planned;
+  files.inputs = stereoRunInputs(o.stereo, plan);
+  if (o.overlay.any() && !overlayPerFrame) files.inputs.push_back({o.overlay.path, "--overlay", noFrame});
+  files.frameInputs = [&](int frame) {
+    std::vector<RunFile> list = stereoFrameInputs(o.stereo, plan, frame);
+    if (overlayPerFrame) list.push_back({overlayFile(o.overlay, frame), "--overlay", number(frame)});
+    return list;
+  };
+  if (out.video) files.outputs.push_back({o.output, "-o", noFrame});
+  if (!o.statsPath.empty()) files.outputs.push_back({o.statsPath, "--stats", noFrame});
+  if (!o.summaryPath.empty()) files.outputs.push_back({o.summaryPath, "--summary", noFrame});
+  files.frameOutputs = [&](int frame) {
+    std::vector<RunFile> list;
+    if (out.video) return list;
+    const std::vector<std::string> layout = layoutFiles(out.layout, o.output, frame, out.eyes);
+    for (size_t i = 0; i < layout.size(); ++i) {
+      const std::string what = out.layout == Layout::Separate ? std::string(out.eyes[i].name) + " eye" : "-o";
+      list.push_back({layout[i], what, number(frame)});
+    }
+    if (!o.diagnosticsDir.empty())
+      for (std::string& file : diagnosticFiles(o.diagnosticsDir, out.eyes, plan.sequence, frame, true))
+        list.push_back({std::move(file), "--diagnostics", number(frame)});
+    return list;
+  };
+  checkRunFiles(files);
 }
 
 // The selected frames that still need converting: all of them, or with --resume those whose
@@ -276,7 +316,9 @@ int runConvert(ConvertOptions& o) {
   const ReprojectSettings settings = reprojectSettings(o);
 
   FrameInput input(o.stereo, plan);
-  const std::vector<int> selected = selectedFrames(o, plan, input);
+  const std::vector<int> planned = plannedFrames(plan, input);
+  checkConvertFiles(o, plan, out, planned);  // before the first file, folder or temporary
+  const std::vector<int> selected = selectedFrames(o, plan, planned);
   const OutputSet outputs{out.layout, o.output, out.eyes, o.diagnosticsDir, plan.sequence};
   const std::vector<int> toConvert = framesToConvert(o, outputs, out.video, selected, plan);
   RunSummary summary = startSummary(o, selected.size(), toConvert.size());

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "cli/pipeline/diagnostics_output.h"
 #include "cli/pipeline/frame_input.h"
 #include "cli/pipeline/frame_job.h"
+#include "cli/pipeline/output_paths.h"
 #include "cli/pipeline/preview.h"
 #include "cli/pipeline/stats_json.h"
 #include "stereo/contact_sheet.h"
@@ -29,6 +31,11 @@ struct InspectOptions {
   StereoOptions stereo;
   std::string outputDir;
 };
+
+// DIR/<name>.png: an eye's preview ("left") or the contact sheet ("contact").
+std::string previewFile(const std::string& dir, const std::string& name) {
+  return (std::filesystem::path(dir) / (name + ".png")).string();
+}
 
 void writeDisplayPng(const std::string& path, const cv::Mat& rgb8, int frame) {
   ImageToWrite img;
@@ -68,12 +75,34 @@ void printSummary(const ConvertedFrame& f, double totalMs) {
               f.times.convertMs, totalMs);
 }
 
+// Refuses a preview or diagnostics file in -o that is an input of the frame (output_paths.h):
+// `-o .` beside left.png would overwrite it. Throws OptionError.
+void checkInspectFiles(const InspectOptions& o, const FramePlan& plan) {
+  auto number = [&plan](int frame) { return plan.sequence ? std::optional<int>(frame) : std::nullopt; };
+  const std::vector<EyeView> eyes = eyeViews(o.stereo.source, o.stereo.eyes, o.stereo.flat);
+  RunFiles files;
+  files.frames = plan.frames;
+  files.inputs = stereoRunInputs(o.stereo, plan);
+  files.frameInputs = [&](int frame) { return stereoFrameInputs(o.stereo, plan, frame); };
+  files.frameOutputs = [&](int frame) {
+    std::vector<RunFile> list;
+    for (const EyeView& eye : eyes)
+      list.push_back({previewFile(o.outputDir, eye.name), std::string(eye.name) + " preview", number(frame)});
+    list.push_back({previewFile(o.outputDir, "contact"), "contact sheet", number(frame)});
+    for (std::string& file : diagnosticFiles(o.outputDir, eyes, plan.sequence, frame, true))
+      list.push_back({std::move(file), "diagnostics", number(frame)});
+    return list;
+  };
+  checkRunFiles(files);
+}
+
 // The frame to inspect, read through the same input as convert (an image, a sequence's
 // frame or a video's) and reprojected with every diagnostic on.
 ConvertedFrame inspectedFrame(const InspectOptions& o) {
   const FramePlan plan = planFrames(o.stereo);
   if (plan.frames.size() != 1)
     throw OptionError("inspect looks at one frame: give a single frame to --frames");
+  checkInspectFiles(o, plan);
   ReprojectSettings settings = o.stereo.settings;
   settings.diagnostics = true;
   settings.stats = true;
@@ -86,7 +115,7 @@ ConvertedFrame inspectedFrame(const InspectOptions& o) {
 
 // Writes <view>.png per eye and contact.png: source, depth, the last eye's parallax, each
 // eye's holes, the eyes, and their anaglyph.
-void writePreviews(const ConvertedFrame& f, const std::filesystem::path& dir) {
+void writePreviews(const ConvertedFrame& f, const std::string& dir) {
   const int frame = f.frame;
   std::vector<ContactTile> tiles;
   tiles.push_back({"source", displayPreview(f.input.color, f.input.transfer)});
@@ -98,7 +127,7 @@ void writePreviews(const ConvertedFrame& f, const std::filesystem::path& dir) {
     tiles.push_back({std::string("holes ") + f.rig.eyes[i].name, pixelClassImage(f.eyes[i].pixelClass)});
   for (size_t i = 0; i < f.eyes.size(); ++i) {
     cv::Mat preview = displayPreview(f.eyes[i].color, f.input.transfer);
-    writeDisplayPng((dir / (std::string(f.rig.eyes[i].name) + ".png")).string(), preview, frame);
+    writeDisplayPng(previewFile(dir, f.rig.eyes[i].name), preview, frame);
     tiles.push_back({f.rig.eyes[i].name, preview});
   }
   if (f.eyes.size() == 2) {
@@ -106,8 +135,7 @@ void writePreviews(const ConvertedFrame& f, const std::filesystem::path& dir) {
                                             linearRgb(f.eyes[1].color, f.input.transfer));
     tiles.push_back({"anaglyph", displayPreview(anaglyph, Transfer::Linear)});
   }
-  writeDisplayPng((dir / "contact.png").string(), contactSheet(tiles, kSheetColumns, kTileWidth),
-                  frame);
+  writeDisplayPng(previewFile(dir, "contact"), contactSheet(tiles, kSheetColumns, kTileWidth), frame);
 }
 
 int runInspect(const InspectOptions& o) {

@@ -33,6 +33,17 @@ std::string diagnosticPath(const std::string& dir, const std::string& name, bool
   return (std::filesystem::path(dir) / (file + "." + ext)).string();
 }
 
+std::vector<std::string> diagnosticFiles(const std::string& dir, const std::vector<EyeView>& eyes,
+                                         bool sequence, int frame, bool translucent) {
+  std::vector<std::string> files;
+  for (const EyeView& eye : eyes)
+    for (const char* what : {"holes", "parallax", "clamps", "window"})
+      files.push_back(diagnosticPath(dir, std::string(eye.name) + "." + what, sequence, frame, "png"));
+  files.push_back(diagnosticPath(dir, "stats", sequence, frame, "json"));
+  if (translucent) files.push_back(diagnosticPath(dir, "translucent", sequence, frame, "png"));
+  return files;
+}
+
 void writeDiagnostics(const ConvertedFrame& f, const std::string& dir) {
   // One heat-map scale for both eyes, so that their colors compare.
   const float range = std::max(std::abs(f.stats.parallaxMin), std::abs(f.stats.parallaxMax));

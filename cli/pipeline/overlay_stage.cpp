@@ -139,13 +139,17 @@ cv::Mat readOverlay(const std::string& path, int frame, Transfer compose) {
   return out;
 }
 
+std::string overlayFile(const OverlayOptions& options, int frame) {
+  return hasFrameField(options.path) ? expandPattern(options.path, frame) : options.path;
+}
+
 void takeOverlay(const OverlayRun& run, ConvertedFrame& f) {
   if (!run.options.any()) {
     f.overlay.release();
     f.overlayFile.clear();
     return;
   }
-  f.overlayFile = run.pattern ? expandPattern(run.options.path, f.frame) : run.options.path;
+  f.overlayFile = overlayFile(run.options, f.frame);
   f.overlay = run.pattern ? readOverlay(f.overlayFile, f.frame, run.compose) : run.still;
 }
 

@@ -57,6 +57,9 @@ OverlayRun startOverlay(const OverlayOptions& options, const FramePlan& plan, Tr
 // other channels) naming the file and frame.
 cv::Mat readOverlay(const std::string& path, int frame, Transfer compose);
 
+// The overlay file of `frame`: the pattern expanded, or the one file.
+std::string overlayFile(const OverlayOptions& options, int frame);
+
 // Sets f.overlay and f.overlayFile for f.frame (the read stage).
 void takeOverlay(const OverlayRun& run, ConvertedFrame& f);
 

@@ -9,12 +9,8 @@ namespace s3d::cli {
 std::vector<std::string> frameOutputFiles(const OutputSet& o, int frame) {
   std::vector<std::string> files = layoutFiles(o.layout, o.pattern, frame, o.eyes);
   if (!o.diagnosticsDir.empty()) {
-    for (const EyeView& eye : o.eyes)
-      for (const char* what : {"holes", "parallax", "clamps", "window"}) {
-        const std::string name = std::string(eye.name) + "." + what;
-        files.push_back(diagnosticPath(o.diagnosticsDir, name, o.sequence, frame, "png"));
-      }
-    files.push_back(diagnosticPath(o.diagnosticsDir, "stats", o.sequence, frame, "json"));
+    const std::vector<std::string> diagnostics = diagnosticFiles(o.diagnosticsDir, o.eyes, o.sequence, frame);
+    files.insert(files.end(), diagnostics.begin(), diagnostics.end());
   }
   return files;
 }

@@ -38,11 +38,14 @@ struct LogCleanup {
   }
 };
 
-RunResult runS3d(const std::string& args) {
+RunResult runS3d(const std::string& args) { return runS3dIn("", args); }
+
+RunResult runS3dIn(const fs::path& cwd, const std::string& args) {
   static LogCleanup cleanup;
   fs::create_directories(logRoot());
   const fs::path out = logRoot() / "stdout.txt", err = logRoot() / "stderr.txt";
-  const std::string cmd = q(S3D_BINARY) + " " + args + " >" + q(out) + " 2>" + q(err);
+  const std::string cd = cwd.empty() ? "" : "cd " + q(cwd) + " && ";
+  const std::string cmd = cd + q(S3D_BINARY) + " " + args + " >" + q(out) + " 2>" + q(err);
   const int status = std::system(cmd.c_str());
   RunResult r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -24,6 +24,9 @@ struct RunResult {
 // Runs `S3D_BINARY args` (args is shell text; quote paths with q()).
 RunResult runS3d(const std::string& args);
 
+// The same with `cwd` as the working folder (for relative paths in args).
+RunResult runS3dIn(const fs::path& cwd, const std::string& args);
+
 // Single-quoted for the shell.
 std::string q(const fs::path& p);
 
