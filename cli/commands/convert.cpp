@@ -192,7 +192,7 @@ void checkConvertFiles(const ConvertOptions& o, const FramePlan& plan, const Out
       const std::string what = out.layout == Layout::Separate ? std::string(out.eyes[i].name) + " eye" : "-o";
       list.push_back({layout[i], what, number(frame)});
     }
-    if (!o.diagnosticsDir.empty())
+    if (!o.diagnosticsDir.empty())  // with translucent.png, which frames with a translucent layer get
       for (std::string& file : diagnosticFiles(o.diagnosticsDir, out.eyes, plan.sequence, frame, true))
         list.push_back({std::move(file), "--diagnostics", number(frame)});
     return list;

@@ -89,7 +89,7 @@ void checkInspectFiles(const InspectOptions& o, const FramePlan& plan) {
     for (const EyeView& eye : eyes)
       list.push_back({previewFile(o.outputDir, eye.name), std::string(eye.name) + " preview", number(frame)});
     list.push_back({previewFile(o.outputDir, "contact"), "contact sheet", number(frame)});
-    for (std::string& file : diagnosticFiles(o.outputDir, eyes, plan.sequence, frame, true))
+    for (std::string& file : diagnosticFiles(o.outputDir, eyes, plan.sequence, frame, true))  // translucent.png too
       list.push_back({std::move(file), "diagnostics", number(frame)});
     return list;
   };

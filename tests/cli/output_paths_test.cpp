@@ -34,6 +34,13 @@ class OutputPaths : public CliTest {
     return names;
   }
   void writeFrame(const fs::path& p) { writeExrFrame(p, makeFrame(64, 32, 10, 5)); }
+  // An 8-bit grey PNG of width x height.
+  void writeGreyPng(const fs::path& p, int width, int height) {
+    ImageToWrite img;
+    img.pixels = cv::Mat(height, width, CV_32FC3, cv::Scalar(0.5, 0.5, 0.5));
+    img.transfer = Transfer::SRGB;
+    writeImage(p.string(), img, 0, PixelType::UInt8);
+  }
   void writeDepth(const fs::path& p) {
     ImageToWrite d;
     d.pixels = cv::Mat(32, 64, CV_32F, cv::Scalar(10));
@@ -149,32 +156,23 @@ TEST_F(OutputPaths, RefusesOutputThatIsAFrameOfTheOverlayPattern) {
 
 TEST_F(OutputPaths, CompareRefusesAHeatmapThatIsTheSynthesizedInput) {
   const fs::path synth = dir_ / "synth.png", truth = dir_ / "truth.png";
-  ImageToWrite img;
-  img.pixels = cv::Mat(8, 8, CV_32FC3, cv::Scalar(0.5, 0.5, 0.5));
-  img.transfer = Transfer::SRGB;
-  writeImage(synth.string(), img, 0, PixelType::UInt8);
-  writeImage(truth.string(), img, 0, PixelType::UInt8);
+  writeGreyPng(synth, 8, 8);
+  writeGreyPng(truth, 8, 8);
   expectRefused("compare " + q(synth) + " " + q(truth) + " --heatmap " + q(synth),
                 {"the output '" + synth.string() + "' (--heatmap) is the input '" + synth.string() + "' (SYNTH)"});
 }
 
 TEST_F(OutputPaths, CompareRefusesJsonThatIsTheHeatmap) {
   const fs::path synth = dir_ / "synth.png", truth = dir_ / "truth.png", out = dir_ / "out" / "e.png";
-  ImageToWrite img;
-  img.pixels = cv::Mat(8, 8, CV_32FC3, cv::Scalar(0.5, 0.5, 0.5));
-  img.transfer = Transfer::SRGB;
-  writeImage(synth.string(), img, 0, PixelType::UInt8);
-  writeImage(truth.string(), img, 0, PixelType::UInt8);
+  writeGreyPng(synth, 8, 8);
+  writeGreyPng(truth, 8, 8);
   expectRefused("compare " + q(synth) + " " + q(truth) + " --json " + q(out) + " --heatmap " + q(out),
                 {"the outputs '" + out.string() + "' (--json) and '" + out.string() + "' (--heatmap) are one file"});
 }
 
 TEST_F(OutputPaths, InspectRefusesAPreviewThatIsTheColorInput) {
   const fs::path color = dir_ / "left.png", depth = dir_ / "depth.exr";
-  ImageToWrite img;
-  img.pixels = cv::Mat(32, 64, CV_32FC3, cv::Scalar(0.5, 0.5, 0.5));
-  img.transfer = Transfer::SRGB;
-  writeImage(color.string(), img, 0, PixelType::UInt8);
+  writeGreyPng(color, 64, 32);
   writeDepth(depth);
   expectRefused("inspect --color " + q(color) + " --depth " + q(depth) + kRigFlags + " -o " + q(dir_),
                 {"the output '" + color.string() + "' (left preview) is the input '" + color.string() + "' (--color)"});
@@ -226,6 +224,28 @@ TEST(OutputPathsCheck, FindsAnInputHitAtTheLastOfAHundredThousandFrames) {
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("checked %d frames (4 files each) in %.2f s\n", kFrames, s);
+}
+
+TEST(OutputPathsCheck, FindsAHitAfterFramesListMoreFilesThanTheFirst) {
+  // The first frame lists one output, the others 20: the table grows past its first estimate
+  // and still holds every file (the last output of the last frame is an output of frame 2).
+  RunFiles files;
+  for (int f = 1; f <= 2000; ++f) files.frames.push_back(f);
+  files.frameOutputs = [](int f) {
+    std::vector<RunFile> list;
+    for (int i = 0; i < (f == 1 ? 1 : 20); ++i) {
+      const int frame = f == 2000 && i == 19 ? 2 : f;
+      list.push_back({"out/" + std::to_string(frame) + "." + std::to_string(i) + ".png", "--heatmap", f});
+    }
+    return list;
+  };
+  try {
+    cli::checkRunFiles(files);
+    FAIL() << "not refused";
+  } catch (const cli::OptionError& e) {
+    EXPECT_EQ(std::string(e.what()), "the outputs 'out/2.19.png' (frame 2, --heatmap) and 'out/2.19.png' (frame 2000, "
+                                     "--heatmap) are one file: one would overwrite the other");
+  }
 }
 
 TEST(OutputPathsCheck, InputsMayShareAFile) {
