@@ -8,7 +8,7 @@
 // input); a path that does not exist yet resolves as far as it exists and lexically after
 // that (std::filesystem::weakly_canonical). The check covers every frame of the run: the
 // files of each frame are listed by a function rather than stored, so a run of 10^5 frames
-// with diagnostics (millions of names) keeps only a hash per name.
+// with diagnostics (millions of names) keeps 16 bytes per name (its hash and where it is listed).
 
 #include <functional>
 #include <optional>
@@ -43,7 +43,7 @@ std::string resolvedPath(const std::string& path);
 // Throws OptionError when an output is one of the inputs ("the output 'left.exr' (frame 1,
 // left eye) is the input 'left.exr' (--color): it would be overwritten") or when two outputs
 // are one file (one would overwrite the other). Inputs may share a file (a depth pattern equal
-// to the color's). O(files) time; memory O(files) hashes, not names.
+// to the color's). Time and memory O(files): one probe of a hash table per file.
 void checkRunFiles(const RunFiles& files);
 
 // The inputs of a StereoOptions run (convert, inspect): per frame the color and the separate
