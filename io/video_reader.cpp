@@ -114,7 +114,10 @@ struct Stream {
                       "cannot be read past here (truncated or corrupt?): " + ffmpeg::errorText(err));
       if (packet->stream_index == index && !(packet->flags & AV_PKT_FLAG_DISCARD)) {
         const int64_t t = packetTime(*packet);
-        if (t == AV_NOPTS_VALUE) timed = false;
+        // Decode times only (AVI with B-frames: the demuxer guesses some presentation times
+        // and leaves the others out): the decoder's pictures cannot be matched to packet
+        // times, so they are counted, as for a stream without any times.
+        if (packet->pts == AV_NOPTS_VALUE) timed = false;
         times.push_back(t);
         if (packet->flags & AV_PKT_FLAG_KEY) keys.push_back(t);
         if (packet->duration > 0) lastDuration = packet->duration;
@@ -394,7 +397,19 @@ VideoReader::VideoReader(const VideoSource& src) : impl_(std::make_unique<Impl>(
       break;
   }
   m.color.scan();
-  if (m.separateDepth()) m.depth.scan();
+  if (m.separateDepth()) {
+    m.depth.scan();
+    // The counts are exact after the scans, so a depth video of another length is refused
+    // here rather than when a run reaches its end.
+    if (m.depth.count() < m.color.count())
+      throw ioError(m.depth.path, m.depth.count(),
+                    "the depth video ends here, the color video " + m.color.path + " has " +
+                        std::to_string(m.color.count()) + " frames");
+    if (m.depth.count() > m.color.count())
+      throw fileError(m.depth.path, "the depth video has " + std::to_string(m.depth.count()) +
+                                        " frames, the color video " + m.color.path + " " +
+                                        std::to_string(m.color.count()));
+  }
 
   const AVStream& st = *m.color.st;
   const AVCodecParameters& par = *st.codecpar;
