@@ -60,9 +60,12 @@ pid_t startS3d(const std::string& args) {
 }
 
 void writeBarVideos(const fs::path& dir, int frames, int boxX, int boxStep) {
-  VideoWriter color((dir / "color.mkv").string(), {64, 32}, 24, "FFV1");
-  VideoWriter depth((dir / "depth.mkv").string(), {64, 32}, 24, "FFV1");
-  VideoWriter packed((dir / "packed.mkv").string(), {128, 32}, 24, "FFV1");
+  VideoWriteSettings lossless;  // ffv1 in bgr0: the RGB values come back exactly
+  lossless.encode.codec = "ffv1";
+  lossless.frameRate = {24, 1};
+  VideoWriter color((dir / "color.mkv").string(), {64, 32}, lossless);
+  VideoWriter depth((dir / "depth.mkv").string(), {64, 32}, lossless);
+  VideoWriter packed((dir / "packed.mkv").string(), {128, 32}, lossless);
   for (int n = 0; n < frames; ++n) {
     cv::Mat c(32, 64, CV_8UC3), d(32, 64, CV_8UC3, cv::Scalar::all(20));
     for (int y = 0; y < 32; ++y)

@@ -1,9 +1,6 @@
 // End-to-end tests of what `s3d inspect` reads: a frame of a color + depth video and of a
 // packed RGBD video gives the same eyes, diagnostics and contact sheet as that frame saved
 // as a color and a depth image (inspect reads through convert's frame input).
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
-
 #include "batch_test_support.h"
 #include "io/video.h"
 
@@ -20,17 +17,19 @@ class InspectInput : public CliTest {
   // every frame differs.
   void writeVideos() { writeBarVideos(dir_, 8, 20, 1); }
 
-  // Frame kFrame of the videos as decoded (so that any codec loss is in both inputs), saved
-  // as 8-bit PNGs: frame.png (RGB) and depth.png (grey, the depth picture's first channel).
+  // Frame kFrame of the videos as io decodes them (so that any codec loss is in both inputs),
+  // saved as 8-bit PNGs: frame.png (RGB) and depth.png (grey, the depth picture's red channel).
   void writeFrameImages() {
-    cv::VideoCapture cap((dir_ / "color.mkv").string(), cv::CAP_FFMPEG);
-    cv::VideoCapture capDepth((dir_ / "depth.mkv").string(), cv::CAP_FFMPEG);
-    ASSERT_TRUE(cap.isOpened() && capDepth.isOpened());
-    cv::Mat bgr, depthBgr;
-    for (int n = 0; n <= kFrame; ++n) ASSERT_TRUE(cap.read(bgr) && capDepth.read(depthBgr)) << n;
+    VideoReader reader({(dir_ / "color.mkv").string(), (dir_ / "depth.mkv").string(),
+                        PackedDepth::None});
+    reader.seek(kFrame);
+    Frame f;
+    int index = -1;
+    ASSERT_TRUE(reader.read(f, index));
+    ASSERT_EQ(index, kFrame);
     ImageToWrite color, depth;
-    cv::cvtColor(bgr, color.pixels, cv::COLOR_BGR2RGB);
-    cv::extractChannel(depthBgr, depth.pixels, 2);  // R, the channel io reads depth from
+    f.color.convertTo(color.pixels, CV_8UC3, 255.0);  // RGB codes as decoded
+    f.depth.convertTo(depth.pixels, CV_8U);           // the red channel's codes
     writeImage((dir_ / "frame.png").string(), color, kFrame, PixelType::UInt8);
     writeImage((dir_ / "depth.png").string(), depth, kFrame, PixelType::UInt8);
   }

@@ -5,10 +5,9 @@
 #include <cmath>
 #include <numbers>
 
-#include <opencv2/videoio.hpp>
-
 #include "batch_test_support.h"
 #include "cli_test_support.h"
+#include "io/video.h"
 
 namespace s3d::test {
 namespace {
@@ -138,10 +137,13 @@ TEST_F(OverlayConvert, VideoOutputShowsTheOverlayInBothEyes) {
   writeOverlay(dir_ / "hud.png", columnOverlay(x0, {1, 1, 1, 1}, 4), true);
   convert("--overlay " + q(dir_ / "hud.png") + " --overlay-parallax 8 --layout sbs -o " +
           q(out("pair.mkv")));
-  cv::VideoCapture cap(out("pair.mkv").string(), cv::CAP_FFMPEG);
-  ASSERT_TRUE(cap.isOpened());
+  // The file as its own depth video: the color is the whole picture.
+  VideoReader reader({out("pair.mkv").string(), out("pair.mkv").string(), PackedDepth::None});
+  Frame f;
+  int index = -1;
+  ASSERT_TRUE(reader.read(f, index));
   cv::Mat picture;
-  ASSERT_TRUE(cap.read(picture));
+  f.color.convertTo(picture, CV_8UC3, 255.0);
   ASSERT_EQ(picture.size(), cv::Size(2 * kW, kH));
   // The white band spans [x0 - 4, x0) in the left eye and [x0 + 4, x0 + 8) in the right; the
   // frame's own green never exceeds 160 (linear y * 0.01, sRGB-encoded).

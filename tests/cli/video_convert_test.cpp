@@ -1,8 +1,6 @@
 // End-to-end tests of `s3d convert` with videos: an image sequence into a side-by-side
 // video, a color video + depth video (and a packed RGBD video) into image sequences, with
 // --frames selecting from the video's frames (numbered from 0).
-#include <opencv2/videoio.hpp>
-
 #include "batch_test_support.h"
 #include "io/video.h"
 
@@ -27,10 +25,9 @@ TEST_F(VideoConvert, SequenceBecomesASideBySideVideo) {
                              " --frames 1-6 --layout sbs -o " + q(video));
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(filesBelow(dir_ / "out"), std::vector<std::string>{"pair.mkv"}) << "no temporary left";
-  cv::VideoCapture cap(video.string(), cv::CAP_FFMPEG);
-  ASSERT_TRUE(cap.isOpened());
-  int frames = 0;
-  for (cv::Mat picture; cap.read(picture); ++frames) EXPECT_EQ(picture.size(), cv::Size(128, 32));
+  VideoReader reader({video.string(), video.string(), PackedDepth::None});  // its own depth
+  int frames = 0, index = -1;
+  for (Frame f; reader.read(f, index); ++frames) EXPECT_EQ(f.color.size(), cv::Size(128, 32));
   EXPECT_EQ(frames, 6);
 }
 
