@@ -5,10 +5,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
+#include "io/image_io.h"
 #include "tests/temp_path.h"
 
 namespace s3d::test {
@@ -60,6 +62,17 @@ inline float at(const cv::Mat& m, int x, int y, int c) {
 // Keeps the first `keep` bytes of a file, as a crashed writer or a cut copy leaves it.
 inline void truncateFile(const std::string& path, std::uintmax_t keep) {
   std::filesystem::resize_file(path, keep);
+}
+
+// The message of the IoError that `f` throws (a test failure when it throws none).
+inline std::string ioErrorMessage(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const IoError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no IoError";
+  return "";
 }
 
 inline void writeBytes(const std::string& path, const std::string& bytes) {

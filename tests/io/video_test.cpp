@@ -22,6 +22,7 @@ namespace fs = std::filesystem;
 using test::encodeRaw;
 using test::ffmpegMake;
 using test::shellQuoted;
+using test::ioErrorMessage;
 using test::TestDir;
 using test::testSource;
 
@@ -76,16 +77,6 @@ void expectPatternFrame(const Frame& f, int k) {
       wrong += f.depth.at<float>(y, x) != float(depthAt(x, y, k));
     }
   EXPECT_EQ(wrong, 0) << "frame " << k;
-}
-
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const IoError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no IoError";
-  return "";
 }
 
 bool contains(const std::string& text, const std::string& part) {
@@ -249,12 +240,12 @@ TEST_P(VideoSeek, PastTheEndReadsNothingAndBackReadsAgain) {
   ASSERT_TRUE(reader.read(f, index));
   EXPECT_EQ(index, kFrames - 1);
   EXPECT_EQ(codeDifference(f.color, last.color), 0.0);
-  EXPECT_EQ(messageOf([&] { reader.seek(-1); }), path + ": cannot seek to frame -1");
+  EXPECT_EQ(ioErrorMessage([&] { reader.seek(-1); }), path + ": cannot seek to frame -1");
 }
 
 // H.264 and H.265 with 3 B-frames and a 12-frame GOP (reordered: decode order is not
 // presentation order); MPEG-4 part 2 in AVI (no presentation times stored: frames by
-// decode time), with and without B-frames; ffv1 (every frame a key frame).
+// decode time), with and without B-frames; ffv1 (lossless, a key frame every 12 frames).
 INSTANTIATE_TEST_SUITE_P(
     Video, VideoSeek,
     ::testing::Values(
@@ -437,7 +428,7 @@ TEST(VideoReader, VariableFrameRateTimesAreThePacketTimes) {
 TEST(VideoReader, MissingFileErrorNamesTheFile) {
   TestDir dir;
   const std::string path = dir.file("nothing.mp4");
-  EXPECT_EQ(messageOf([&] { VideoReader({path, "", PackedDepth::SideBySide}); }),
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({path, "", PackedDepth::SideBySide}); }),
             path + ": file not found");
 }
 
@@ -445,7 +436,7 @@ TEST(VideoReader, NotAVideoErrorNamesTheFile) {
   TestDir dir;
   const std::string path = dir.file("text.mp4");
   test::writeBytes(path, "this is not a video, just some text\n");
-  const std::string msg = messageOf([&] { VideoReader({path, "", PackedDepth::SideBySide}); });
+  const std::string msg = ioErrorMessage([&] { VideoReader({path, "", PackedDepth::SideBySide}); });
   EXPECT_EQ(msg.rfind(path + ": cannot open as video", 0), 0u) << msg;
 }
 
@@ -454,7 +445,7 @@ TEST(VideoReader, DepthOfAnotherSizeErrorNamesBothFiles) {
   const std::string color = dir.file("c.mkv"), depth = dir.file("d.mkv");
   writeLossless(color, kSize, 1, [](int k) { return colorPicture(kSize, k); });
   writeLossless(depth, cv::Size(20, 16), 1, [](int k) { return depthPicture(cv::Size(20, 16), k); });
-  EXPECT_EQ(messageOf([&] { VideoReader({color, depth, PackedDepth::None}); }),
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({color, depth, PackedDepth::None}); }),
             depth + ": depth video is 20x16, the color video " + color + " is 24x16");
 }
 
@@ -462,9 +453,9 @@ TEST(VideoReader, OddPackedPicturesAreRefused) {
   TestDir dir;
   const std::string path = dir.file("odd.mkv");
   writeLossless(path, cv::Size(7, 5), 1, [](int k) { return colorPicture(cv::Size(7, 5), k); });
-  EXPECT_EQ(messageOf([&] { VideoReader({path, "", PackedDepth::SideBySide}); }),
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({path, "", PackedDepth::SideBySide}); }),
             path + ": side-by-side RGBD picture of odd width 7x5");
-  EXPECT_EQ(messageOf([&] { VideoReader({path, "", PackedDepth::TopBottom}); }),
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({path, "", PackedDepth::TopBottom}); }),
             path + ": top-bottom RGBD picture of odd height 7x5");
 }
 
@@ -472,7 +463,7 @@ TEST(VideoReader, NoDepthSourceIsRefused) {
   TestDir dir;
   const std::string color = dir.file("c.mkv");
   writeLossless(color, kSize, 1, [](int k) { return colorPicture(kSize, k); });
-  EXPECT_EQ(messageOf([&] { VideoReader({color, "", PackedDepth::None}); }),
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({color, "", PackedDepth::None}); }),
             color + ": no depth: give a depth video or a packed RGBD layout");
 }
 
@@ -484,10 +475,10 @@ TEST(VideoReader, DepthVideoOfAnotherLengthIsRefusedNamingIt) {
   writeLossless(color, kSize, 3, [](int k) { return colorPicture(kSize, k); });
   writeLossless(shorter, kSize, 2, [](int k) { return depthPicture(kSize, k); });
   writeLossless(longer, kSize, 4, [](int k) { return depthPicture(kSize, k); });
-  EXPECT_EQ(messageOf([&] { VideoReader({color, shorter, PackedDepth::None}); }),
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({color, shorter, PackedDepth::None}); }),
             "frame 2: " + shorter + ": the depth video ends here, the color video " + color +
                 " has 3 frames");
-  EXPECT_EQ(messageOf([&] { VideoReader({color, longer, PackedDepth::None}); }),
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({color, longer, PackedDepth::None}); }),
             longer + ": the depth video has 4 frames, the color video " + color + " 3");
 }
 
@@ -497,7 +488,7 @@ TEST(VideoReader, TruncatedFileErrorNamesTheFileAndFrame) {
   const std::string path = dir.file("cut.mkv");
   ffmpegMake(testSource("64x32") + " -c:v ffv1", path);
   test::truncateFile(path, fs::file_size(path) / 2);
-  const std::string msg = messageOf([&] { VideoReader({path, "", PackedDepth::SideBySide}); });
+  const std::string msg = ioErrorMessage([&] { VideoReader({path, "", PackedDepth::SideBySide}); });
   EXPECT_EQ(msg.rfind("frame ", 0), 0u) << msg;
   EXPECT_TRUE(contains(msg, ": " + path + ": the file ends here")) << msg;
   EXPECT_TRUE(contains(msg, "truncated?")) << msg;

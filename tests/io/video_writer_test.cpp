@@ -18,6 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::ffmpegMake;
 using test::probeValues;
+using test::ioErrorMessage;
 using test::TestDir;
 
 const cv::Size kSize(24, 16);
@@ -38,14 +39,11 @@ cv::Mat rgbPattern(int k) {
   return m;
 }
 
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const IoError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no IoError";
-  return "";
+// A one-frame video of the pattern.
+void writeOneFrame(const std::string& path, const VideoWriteSettings& settings) {
+  VideoWriter writer(path, kSize, settings);
+  writer.write(rgbPattern(0), 0);
+  writer.close();
 }
 
 TEST(VideoWriter, NoFileAtTheFinalPathBeforeCloseThenAllFramesInRgbOrder) {
@@ -110,7 +108,7 @@ TEST(VideoWriter, RemovesTheTemporaryFileWhenNotClosed) {
 // An error of the constructor names the file, says what is wrong, and leaves nothing.
 void expectRefused(const TestDir& dir, const std::string& path, cv::Size size,
                    const VideoWriteSettings& settings, const std::string& problem) {
-  const std::string msg = messageOf([&] { VideoWriter(path, size, settings); });
+  const std::string msg = ioErrorMessage([&] { VideoWriter(path, size, settings); });
   EXPECT_EQ(msg.rfind(path + ": ", 0), 0u) << msg;
   EXPECT_NE(msg.find(problem), std::string::npos) << msg;
   EXPECT_TRUE(dir.entries().empty());
@@ -154,7 +152,7 @@ TEST(VideoWriter, ImageOfAnotherSizeErrorNamesFileAndFrame) {
   TestDir dir;
   const std::string path = dir.file("x.mkv");
   VideoWriter writer(path, kSize, settingsFor("ffv1"));
-  EXPECT_EQ(messageOf([&] { writer.write(cv::Mat(8, 8, CV_32FC3, cv::Scalar::all(0)), 17); }),
+  EXPECT_EQ(ioErrorMessage([&] { writer.write(cv::Mat(8, 8, CV_32FC3, cv::Scalar::all(0)), 17); }),
             "frame 17: " + path + ": image is 8x8, the video 24x16");
 }
 
@@ -162,7 +160,7 @@ TEST(VideoWriter, CloseWithoutFramesFailsAndLeavesNothing) {
   TestDir dir;
   const std::string path = dir.file("empty.mkv");
   VideoWriter writer(path, kSize, settingsFor("ffv1"));
-  EXPECT_EQ(messageOf([&] { writer.close(); }), path + ": no frames were written");
+  EXPECT_EQ(ioErrorMessage([&] { writer.close(); }), path + ": no frames were written");
   EXPECT_TRUE(dir.entries().empty());
 }
 
@@ -277,9 +275,7 @@ TEST(VideoWriter, ColourTagsGivenAreInTheFile) {
   VideoWriteSettings s = settingsFor("libx265");
   s.encode.pixelFormat = "yuv420p10le";
   s.color = {9, 16, 9, 1};  // BT.2020 primaries, PQ, BT.2020 non-constant, limited
-  VideoWriter writer(path, kSize, s);
-  writer.write(rgbPattern(0), 0);
-  writer.close();
+  writeOneFrame(path, s);
   const std::string entries = "-show_entries stream=color_primaries,color_transfer,color_space,color_range";
   EXPECT_EQ(probeValues(path, entries, "color_primaries"), std::vector<std::string>{"bt2020"});
   EXPECT_EQ(probeValues(path, entries, "color_transfer"), std::vector<std::string>{"smpte2084"});
@@ -297,9 +293,7 @@ TEST(VideoWriter, StereoModeIsTheMatroskaStreamTag) {
     const std::string path = dir.file(std::string("s") + tag + ".mkv");
     VideoWriteSettings s = settingsFor("ffv1");
     s.stereo = mode;
-    VideoWriter writer(path, kSize, s);
-    writer.write(rgbPattern(0), 0);
-    writer.close();
+    writeOneFrame(path, s);
     const std::vector<std::string> tags =
         probeValues(path, "-show_entries stream_tags=stereo_mode", "TAG:stereo_mode");
     EXPECT_EQ(tags, *tag ? std::vector<std::string>{tag} : std::vector<std::string>{}) << tag;
@@ -312,9 +306,7 @@ TEST(VideoWriter, SideBySideH264CarriesFramePacking) {
     const std::string path = dir.file(mode == VideoStereoMode::Mono ? "mono.mp4" : "sbs.mp4");
     VideoWriteSettings s = settingsFor("libx264");
     s.stereo = mode;
-    VideoWriter writer(path, kSize, s);
-    writer.write(rgbPattern(0), 0);
-    writer.close();
+    writeOneFrame(path, s);
     const std::vector<std::string> side =
         probeValues(path, "-select_streams v -show_frames", "side_data_type");
     const bool packing = std::find(side.begin(), side.end(), "Stereo 3D") != side.end();
@@ -416,7 +408,7 @@ TEST(VideoCodecs, AliasesNameTheirEncoders) {
   EXPECT_EQ(videoEncoderName("FFV1"), "ffv1");
   EXPECT_EQ(videoEncoderName("MJPG"), "mjpeg");
   EXPECT_EQ(videoEncoderName("mpeg4"), "mpeg4");
-  const std::string msg = messageOf([] { videoEncoderName("zzz"); });
+  const std::string msg = ioErrorMessage([] { videoEncoderName("zzz"); });
   EXPECT_EQ(msg.rfind("--codec zzz: no such video encoder", 0), 0u) << msg;
   EXPECT_NE(msg.find("libx264"), std::string::npos) << msg;  // lists the known ones
 }
