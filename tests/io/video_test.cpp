@@ -1,72 +1,68 @@
+// The video reader against fixtures that ffmpeg's command line makes: known pixels through
+// lossless ffv1, frame-exact seeks in GOP-coded streams with B-frames, 10- to 16-bit samples,
+// variable frame rates, colour tags, and broken files.
 #include "io/video.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
-#include <iostream>
-#include <opencv2/videoio.hpp>
+#include <set>
+#include <stdexcept>
 
+#include "ffmpeg_tool.h"
 #include "test_files.h"
 
 namespace s3d {
 namespace {
 
 namespace fs = std::filesystem;
+using test::encodeRaw;
+using test::ffmpegMake;
+using test::shellQuoted;
+using test::ioErrorMessage;
 using test::TestDir;
+using test::testSource;
 
-// Frame-dependent 8-bit patterns, so a swapped, repeated or skipped frame shows.
-int redAt(int x, int y, int k) { return (7 * x + 11 * k) % 256; }
-int greenAt(int x, int y, int k) { return (13 * y + 5 * k + 40) % 256; }
-int blueAt(int x, int y, int k) { return (x + y + 17 * k + 90) % 256; }
+// Frame-dependent 8-bit patterns (RGB), so a swapped, repeated or skipped frame shows.
+cv::Vec3b colorAt(int x, int y, int k) {
+  return {uchar((7 * x + 11 * k) % 256), uchar((13 * y + 5 * k + 40) % 256),
+          uchar((x + y + 17 * k + 90) % 256)};
+}
 int depthAt(int x, int y, int k) { return (3 * x + 5 * y + 29 * k) % 256; }
 
-// The color pattern of frame k as OpenCV wants it: BGR.
-cv::Mat colorBgr(cv::Size size, int k) {
+cv::Mat colorPicture(cv::Size size, int k) {
+  cv::Mat m(size, CV_8UC3);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) m.at<cv::Vec3b>(y, x) = colorAt(x, y, k);
+  return m;
+}
+
+// A depth picture as an RGB video carries it: the code in red, other values in green and
+// blue (which the reader must ignore).
+cv::Mat depthPicture(cv::Size size, int k) {
   cv::Mat m(size, CV_8UC3);
   for (int y = 0; y < size.height; ++y)
     for (int x = 0; x < size.width; ++x)
-      m.at<cv::Vec3b>(y, x) = cv::Vec3b(blueAt(x, y, k), greenAt(x, y, k), redAt(x, y, k));
+      m.at<cv::Vec3b>(y, x) = {uchar(depthAt(x, y, k)), uchar(255 - x), uchar(y + 3)};
   return m;
 }
 
-cv::Mat depthGrey(cv::Size size, int k) {
-  cv::Mat m(size, CV_8UC1);
-  for (int y = 0; y < size.height; ++y)
-    for (int x = 0; x < size.width; ++x) m.at<uchar>(y, x) = uchar(depthAt(x, y, k));
-  return m;
+// `frames` RGB pictures into a lossless ffv1 .mkv (bgr0 keeps the 8-bit RGB values exactly).
+void writeLossless(const std::string& path, cv::Size size, int frames,
+                   const std::function<cv::Mat(int)>& picture) {
+  std::vector<cv::Mat> all;
+  for (int k = 0; k < frames; ++k) all.push_back(picture(k));
+  const std::string raw = path + ".raw";
+  test::writeRawFrames(raw, all);
+  encodeRaw(raw, "rgb24", size, "-c:v ffv1 -pix_fmt bgr0", path);
+  fs::remove(raw);
 }
 
-// Writes a test video straight through OpenCV (not through the code under test).
-void writeVideo(const std::string& path, const std::string& codec, double fps, cv::Size size,
-                bool isColor, int frames, const std::function<cv::Mat(int)>& picture) {
-  cv::VideoWriter w(path, cv::CAP_FFMPEG,
-                    cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]), fps, size,
-                    isColor);
-  ASSERT_TRUE(w.isOpened()) << path << " " << codec;
-  for (int k = 0; k < frames; ++k) w.write(picture(k));
-}
-
-// A raw Y4M grey video (FFmpeg reads it; OpenCV cannot write it): 8 or 16 bits, any size.
-void writeGreyY4m(const std::string& path, cv::Size size, int bits, int frames) {
-  std::ofstream out(path, std::ios::binary);
-  out << "YUV4MPEG2 W" << size.width << " H" << size.height << " F10:1 Ip A1:1 C"
-      << (bits == 16 ? "mono16" : "mono") << "\n";
-  for (int k = 0; k < frames; ++k) {
-    out << "FRAME\n";
-    for (int i = 0; i < size.area(); ++i) {
-      const int v = bits == 16 ? (300 * i + 1000 * k) % 65536 : (i + k) % 256;
-      out.put(char(v & 255));
-      if (bits == 16) out.put(char(v >> 8));
-    }
-  }
-}
-
-float colorAt(const Frame& f, int x, int y, int c) { return f.color.at<cv::Vec3f>(y, x)[c]; }
-
-// Every color and depth value of frame k, in RGB order.
-void expectFrame(const Frame& f, int k) {
+// Every color and depth value of frame k of the patterns, as the reader's Frame has them.
+void expectPatternFrame(const Frame& f, int k) {
   ASSERT_EQ(f.color.type(), CV_32FC3);
   ASSERT_EQ(f.depth.type(), CV_32F);
   ASSERT_EQ(f.color.size(), f.depth.size());
@@ -76,22 +72,25 @@ void expectFrame(const Frame& f, int k) {
   int wrong = 0;
   for (int y = 0; y < f.color.rows; ++y)
     for (int x = 0; x < f.color.cols; ++x) {
-      wrong += std::abs(colorAt(f, x, y, 0) * 255.0f - redAt(x, y, k)) > 1e-3f;
-      wrong += std::abs(colorAt(f, x, y, 1) * 255.0f - greenAt(x, y, k)) > 1e-3f;
-      wrong += std::abs(colorAt(f, x, y, 2) * 255.0f - blueAt(x, y, k)) > 1e-3f;
+      const cv::Vec3f c = f.color.at<cv::Vec3f>(y, x);
+      for (int ch = 0; ch < 3; ++ch) wrong += std::abs(c[ch] * 255.0f - float(colorAt(x, y, k)[ch])) > 1e-4f;
       wrong += f.depth.at<float>(y, x) != float(depthAt(x, y, k));
     }
   EXPECT_EQ(wrong, 0) << "frame " << k;
 }
 
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const IoError& e) {
-    return e.what();
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+std::vector<Frame> readAll(VideoReader& reader) {
+  std::vector<Frame> frames;
+  Frame f;
+  for (int index = -1; reader.read(f, index);) {
+    EXPECT_EQ(index, int(frames.size()));
+    frames.push_back(f);
   }
-  ADD_FAILURE() << "no IoError";
-  return "";
+  return frames;
 }
 
 const cv::Size kSize(24, 16);
@@ -99,41 +98,45 @@ const cv::Size kSize(24, 16);
 TEST(VideoReader, ReadsColorAndSeparateDepthFrameByFrameInOrder) {
   TestDir dir;
   const std::string color = dir.file("color.mkv"), depth = dir.file("depth.mkv");
-  writeVideo(color, "FFV1", 25, kSize, true, 6, [](int k) { return colorBgr(kSize, k); });
-  writeVideo(depth, "FFV1", 25, kSize, false, 6, [](int k) { return depthGrey(kSize, k); });
+  writeLossless(color, kSize, 6, [](int k) { return colorPicture(kSize, k); });
+  writeLossless(depth, kSize, 6, [](int k) { return depthPicture(kSize, k); });
   VideoReader reader({color, depth, PackedDepth::None});
   EXPECT_EQ(reader.colorSize(), kSize);
+  EXPECT_EQ(reader.depthBits(), 8);
   Frame f;
   int index = -1;
   for (int k = 0; k < 6; ++k) {
     ASSERT_TRUE(reader.read(f, index));
     EXPECT_EQ(index, k);
-    expectFrame(f, k);
+    expectPatternFrame(f, k);
   }
   EXPECT_FALSE(reader.read(f, index));
 }
 
-// Color and depth (grey in all three channels) of frame k packed into one picture.
+// Color and depth of frame k packed into one picture.
 cv::Mat packedPicture(PackedDepth layout, int k) {
-  cv::Mat picture, depth3;
-  cv::merge(std::vector<cv::Mat>(3, depthGrey(kSize, k)), depth3);
-  if (layout == PackedDepth::SideBySide) cv::hconcat(colorBgr(kSize, k), depth3, picture);
-  else cv::vconcat(colorBgr(kSize, k), depth3, picture);
+  cv::Mat picture;
+  if (layout == PackedDepth::SideBySide)
+    cv::hconcat(colorPicture(kSize, k), depthPicture(kSize, k), picture);
+  else
+    cv::vconcat(colorPicture(kSize, k), depthPicture(kSize, k), picture);
   return picture;
 }
 
 void expectPackedSplit(PackedDepth layout, cv::Size whole) {
   TestDir dir;
   const std::string path = dir.file("packed.mkv");
-  writeVideo(path, "FFV1", 25, whole, true, 3, [&](int k) { return packedPicture(layout, k); });
+  writeLossless(path, whole, 3, [&](int k) { return packedPicture(layout, k); });
   VideoReader reader({path, "", layout});
   EXPECT_EQ(reader.colorSize(), kSize);
   Frame f;
   int index = -1;
   for (int k = 0; k < 3; ++k) {
     ASSERT_TRUE(reader.read(f, index));
-    expectFrame(f, k);
+    EXPECT_EQ(index, k);
+    expectPatternFrame(f, k);
   }
+  EXPECT_FALSE(reader.read(f, index));
 }
 
 TEST(VideoReader, SplitsSideBySidePackedRgbd) {
@@ -144,130 +147,288 @@ TEST(VideoReader, SplitsTopBottomPackedRgbd) {
   expectPackedSplit(PackedDepth::TopBottom, cv::Size(kSize.width, 2 * kSize.height));
 }
 
-TEST(VideoReader, TakesDepthFromTheRedChannelOfAColorDepthVideo) {
-  TestDir dir;
-  const std::string color = dir.file("c.mkv"), depth = dir.file("d.mkv");
-  writeVideo(color, "FFV1", 25, kSize, true, 1, [](int k) { return colorBgr(kSize, k); });
-  writeVideo(depth, "FFV1", 25, kSize, true, 1, [](int) {
-    return cv::Mat(kSize, CV_8UC3, cv::Scalar(10, 20, 200));  // B, G, R
-  });
-  VideoReader reader({color, depth, PackedDepth::None});
-  Frame f;
-  int index = -1;
-  ASSERT_TRUE(reader.read(f, index));
-  EXPECT_EQ(f.depth.at<float>(3, 5), 200.0f);
-}
-
-// Reads frame k of a "level" video: its top half is the flat grey 10 + 6k.
-int levelFrameNumber(const Frame& f) {
-  const cv::Mat top = f.color(cv::Rect(4, 4, f.color.cols - 8, f.color.rows / 2 - 8));
-  return int(std::lround((cv::mean(top)[1] * 255.0 - 10.0) / 6.0));
-}
+// ------------------------------------------------------------------------------- seeking
 
 struct SeekCase {
-  const char* codec;
+  const char* name;
   const char* extension;
+  const char* codecArgs;
 };
 
-void PrintTo(const SeekCase& c, std::ostream* os) { *os << c.codec << " in " << c.extension; }
+void PrintTo(const SeekCase& c, std::ostream* os) { *os << c.name; }
 
-class VideoSeek : public ::testing::TestWithParam<SeekCase> {};
+class VideoSeek : public ::testing::TestWithParam<SeekCase> {
+ protected:
+  static constexpr int kFrames = 50;  // testsrc2, 2 s at 25 fps
+  const cv::Size size{160, 96};
 
-TEST_P(VideoSeek, SeekThenReadReturnsExactlyThatFrame) {
-  const SeekCase c = GetParam();
+  std::string makeFixture(const TestDir& dir) const {
+    const SeekCase c = GetParam();
+    const std::string path = dir.file(std::string("src") + c.extension);
+    ffmpegMake(testSource() + " " + c.codecArgs, path);
+    return path;
+  }
+};
+
+// The largest difference of two CV_32FC3 pictures, in 8-bit codes.
+double codeDifference(const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_INF) * 255.0; }
+
+TEST_P(VideoSeek, LandsOnTheExactFrameInAnyOrder) {
   TestDir dir;
-  const std::string path = dir.file(std::string("levels") + c.extension);
-  const int frames = 40;
-  const cv::Size size(64, 64);  // top half: frame level; bottom: a moving bar for motion
-  // Debian 12's libavcodec59 encodes all four; a build without one fails, not skips.
-  cv::VideoWriter probe;
-  ASSERT_TRUE(probe.open(dir.file(std::string("probe") + c.extension), cv::CAP_FFMPEG,
-                         cv::VideoWriter::fourcc(c.codec[0], c.codec[1], c.codec[2], c.codec[3]), 25,
-                         size))
-      << c.codec << " is not writable here: OpenCV's FFmpeg has no such encoder";
-  probe.release();
-  writeVideo(path, c.codec, 25, size, true, frames, [&](int k) {
-    cv::Mat m(size, CV_8UC3, cv::Scalar::all(10 + 6 * k));
-    m(cv::Rect(0, 32, 64, 32)).setTo(cv::Scalar::all(128));
-    m(cv::Rect((3 * k) % 56, 36, 8, 24)).setTo(cv::Scalar::all(250));
-    return m;
-  });
+  const std::string path = makeFixture(dir);
   VideoReader reader({path, "", PackedDepth::TopBottom});
+  ASSERT_EQ(reader.frameCount(), kFrames);
+  const std::vector<Frame> sequential = readAll(reader);
+  ASSERT_EQ(int(sequential.size()), kFrames);
+
+  // The sequential frames are ffmpeg's own, in presentation order: each is ffmpeg's picture of
+  // its number (converted to RGB as the reader does, so equal up to rounding) and farther
+  // from its neighbours'.
+  const std::vector<cv::Mat> theirs =
+      test::ffmpegDecode(path, "rgb24", size, "-sws_flags bilinear+accurate_rnd");
+  ASSERT_EQ(int(theirs.size()), kFrames);
+  auto gap = [&](int ours, int their) {  // mean difference in 8-bit codes
+    cv::Mat top;
+    theirs[size_t(their)](cv::Rect(0, 0, size.width, size.height / 2)).convertTo(top, CV_32FC3, 1.0 / 255.0);
+    return cv::norm(sequential[size_t(ours)].color, top, cv::NORM_L1) * 255.0 / double(top.total() * 3);
+  };
+  for (int k = 0; k < kFrames; ++k) {
+    const double own = gap(k, k);
+    EXPECT_LT(own, 0.25) << "frame " << k;
+    if (k > 0) {
+      EXPECT_LT(own, gap(k, k - 1)) << "frame " << k << " looks like frame " << k - 1;
+    }
+    if (k + 1 < kFrames) {
+      EXPECT_LT(own, gap(k, k + 1)) << "frame " << k << " looks like frame " << k + 1;
+    }
+  }
+
+  // Backward, forward within a GOP (12 frames), across GOPs, the last frame, frame 0, the
+  // frame just read again, a B-frame's neighbours.
   Frame f;
   int index = -1;
-  for (int target : {25, 3, 39, 12, 13, 0, 31, 30}) {
+  for (int target : {37, 5, 6, 8, 30, 13, 49, 0, 0, 24, 11, 12, 48, 1, 23, 22, 47}) {
     reader.seek(target);
     ASSERT_TRUE(reader.read(f, index)) << "seek " << target;
     EXPECT_EQ(index, target);
-    EXPECT_EQ(levelFrameNumber(f), target) << c.codec << " seek " << target;
-    if (target + 1 < frames) {
+    EXPECT_EQ(codeDifference(f.color, sequential[size_t(target)].color), 0.0) << "seek " << target;
+    EXPECT_EQ(cv::norm(f.depth, sequential[size_t(target)].depth, cv::NORM_INF), 0.0) << "seek " << target;
+    if (target + 1 < kFrames) {  // and decoding goes on from there
       ASSERT_TRUE(reader.read(f, index));
-      EXPECT_EQ(levelFrameNumber(f), target + 1) << "the frame after " << target;
+      EXPECT_EQ(index, target + 1);
+      EXPECT_EQ(codeDifference(f.color, sequential[size_t(target + 1)].color), 0.0)
+          << "the frame after " << target;
     }
   }
-  reader.seek(frames);
+}
+
+TEST_P(VideoSeek, PastTheEndReadsNothingAndBackReadsAgain) {
+  TestDir dir;
+  const std::string path = makeFixture(dir);
+  VideoReader reader({path, "", PackedDepth::TopBottom});
+  Frame last, f;
+  int index = -1;
+  reader.seek(kFrames - 1);
+  ASSERT_TRUE(reader.read(last, index));
+  EXPECT_EQ(index, kFrames - 1);
   EXPECT_FALSE(reader.read(f, index));
-  reader.seek(frames - 1);  // back from the end
+  for (int past : {kFrames, kFrames + 1, 100000}) {
+    reader.seek(past);
+    EXPECT_FALSE(reader.read(f, index)) << "seek " << past;
+  }
+  reader.seek(kFrames - 1);
   ASSERT_TRUE(reader.read(f, index));
-  EXPECT_EQ(levelFrameNumber(f), frames - 1);
+  EXPECT_EQ(index, kFrames - 1);
+  EXPECT_EQ(codeDifference(f.color, last.color), 0.0);
+  EXPECT_EQ(ioErrorMessage([&] { reader.seek(-1); }), path + ": cannot seek to frame -1");
 }
 
-// mp4v: GOP of 12 (P frames); avc1 (x264): B frames and reordering; FFV1: intra only.
-INSTANTIATE_TEST_SUITE_P(Video, VideoSeek,
-                         ::testing::Values(SeekCase{"mp4v", ".mp4"}, SeekCase{"avc1", ".mp4"},
-                                           SeekCase{"FFV1", ".mkv"}, SeekCase{"MJPG", ".avi"}),
-                         [](const auto& info) { return std::string(info.param.codec); });
+// H.264 and H.265 with 3 B-frames and a 12-frame GOP (reordered: decode order is not
+// presentation order); MPEG-4 part 2 in AVI (no presentation times stored: frames by
+// decode time), with and without B-frames; ffv1 (lossless, a key frame every 12 frames).
+INSTANTIATE_TEST_SUITE_P(
+    Video, VideoSeek,
+    ::testing::Values(
+        SeekCase{"H264BFramesMp4", ".mp4", "-c:v libx264 -bf 3 -g 12 -pix_fmt yuv420p"},
+        SeekCase{"H264BFramesMkv", ".mkv", "-c:v libx264 -bf 3 -g 12 -pix_fmt yuv420p"},
+        SeekCase{"H265BFramesMkv", ".mkv",
+                 "-c:v libx265 -bf 3 -g 12 -pix_fmt yuv420p -x265-params log-level=error"},
+        SeekCase{"Mpeg4Avi", ".avi", "-c:v mpeg4 -g 12"},
+        SeekCase{"Mpeg4BFramesAvi", ".avi", "-c:v mpeg4 -bf 2 -g 12"},
+        SeekCase{"Ffv1Mkv", ".mkv", "-c:v ffv1"}),
+    [](const auto& info) { return std::string(info.param.name); });
 
-TEST(VideoReader, ReportsFrameCountAndFps) {
+// ------------------------------------------------------------------ stream description
+
+TEST(VideoReader, FrameCountIsExactAndFpsIsTheStreamsRate) {
   TestDir dir;
-  const std::string mkv = dir.file("a.mkv"), mp4 = dir.file("a.mp4");
-  writeVideo(mkv, "FFV1", 25, kSize, true, 9, [](int k) { return colorBgr(kSize, k); });
-  writeVideo(mp4, "mp4v", 12, kSize, true, 7, [](int k) { return colorBgr(kSize, k); });
-  VideoReader a({mkv, "", PackedDepth::SideBySide});
-  EXPECT_EQ(a.frameCount(), 9);
-  EXPECT_DOUBLE_EQ(a.fps(), 25.0);
-  VideoReader b({mp4, "", PackedDepth::SideBySide});
-  EXPECT_EQ(b.frameCount(), 7);
-  EXPECT_DOUBLE_EQ(b.fps(), 12.0);
+  const std::string mp4 = dir.file("a.mp4"), mkv = dir.file("b.mkv");
+  ffmpegMake(testSource("64x32", 30) + " -r 30000/1001 -frames:v 37 -c:v libx264 -bf 3 -g 10", mp4);
+  writeLossless(mkv, kSize, 9, [](int k) { return colorPicture(kSize, k); });
+  VideoReader a({mp4, "", PackedDepth::SideBySide});
+  EXPECT_EQ(a.frameCount(), 37);
+  EXPECT_EQ(a.info().frameRate.num, 30000);
+  EXPECT_EQ(a.info().frameRate.den, 1001);
+  EXPECT_DOUBLE_EQ(a.fps(), 30000.0 / 1001.0);
+  EXPECT_EQ(int(readAll(a).size()), 37);
+  VideoReader b({mkv, "", PackedDepth::SideBySide});
+  EXPECT_EQ(b.frameCount(), 9);
+  EXPECT_DOUBLE_EQ(b.fps(), 25.0);
+  const std::vector<std::string> counted =
+      test::probeValues(mkv, "-count_frames -select_streams v -show_entries stream=nb_read_frames",
+                        "nb_read_frames");
+  EXPECT_EQ(counted, std::vector<std::string>{"9"});
 }
 
-TEST(VideoReader, RefusesSixteenBitDepthNamingTheFile) {
+TEST(VideoReader, InfoReportsCodecPixelFormatBitsAndColourTags) {
   TestDir dir;
-  const std::string color = dir.file("c.mkv"), depth = dir.file("depth16.y4m");
-  writeVideo(color, "FFV1", 10, kSize, true, 2, [](int k) { return colorBgr(kSize, k); });
-  writeGreyY4m(depth, kSize, 16, 2);
-  const std::string msg = messageOf([&] { VideoReader({color, depth, PackedDepth::None}); });
-  EXPECT_NE(msg.find(depth + ": depth is coded with 16 bits"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("OpenCV 4.7"), std::string::npos) << msg;
+  const std::string path = dir.file("tagged.mp4");
+  ffmpegMake(testSource("64x32", 25, 0.4) +
+                 " -c:v libx264 -pix_fmt yuv420p -color_primaries bt709 -color_trc bt709"
+                 " -colorspace bt709 -color_range tv",
+             path);
+  VideoReader reader({path, "", PackedDepth::SideBySide});
+  const VideoStreamInfo& info = reader.info();
+  EXPECT_EQ(info.codec, "h264");
+  EXPECT_EQ(info.pixelFormat, "yuv420p");
+  EXPECT_EQ(info.bits, 8);
+  EXPECT_EQ(reader.depthBits(), 8);  // packed: the color stream's
+  EXPECT_EQ(info.color, (VideoColorTags{1, 1, 1, 1}));
+  EXPECT_EQ(colorTagsText(info.color), "bt709/bt709/bt709/tv");
+  EXPECT_EQ(reader.frameCount(), 10);
+  EXPECT_EQ(reader.colorSize(), cv::Size(32, 32));
+  EXPECT_GT(info.timeBase.den, 0);
+
+  // An untagged stream says so.
+  const std::string plain = dir.file("plain.mkv");
+  ffmpegMake(testSource("64x32", 25, 0.2) + " -c:v libx264 -pix_fmt yuv420p", plain);
+  VideoReader untagged({plain, "", PackedDepth::SideBySide});
+  EXPECT_EQ(untagged.info().color, VideoColorTags{});
+  EXPECT_EQ(colorTagsText(VideoColorTags{}), "unknown/unknown/unknown/unknown");
+  EXPECT_EQ(colorTagsText({9, 16, 9, 2}), "bt2020/smpte2084/bt2020nc/pc");
 }
 
-TEST(VideoReader, ReadsEightBitGreyY4mDepthExactly) {  // the 8-bit twin of the test above
+// The share of values not on the 8-bit grid (k / 255).
+double offGridShare(const cv::Mat& color) {
+  const cv::Mat flat = color.reshape(1);
+  int off = 0;
+  for (int y = 0; y < flat.rows; ++y)
+    for (int x = 0; x < flat.cols; ++x) {
+      const float v = flat.at<float>(y, x) * 255.0f;
+      off += std::abs(v - std::round(v)) > 0.01f;
+    }
+  return double(off) / double(flat.total());
+}
+
+class VideoTenBit : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(VideoTenBit, SourceKeepsMoreThanEightBits) {
   TestDir dir;
-  const std::string color = dir.file("c.mkv"), depth = dir.file("depth8.y4m");
-  writeVideo(color, "FFV1", 10, kSize, true, 2, [](int k) { return colorBgr(kSize, k); });
-  writeGreyY4m(depth, kSize, 8, 2);
-  VideoReader reader({color, depth, PackedDepth::None});
+  const std::string deep = dir.file("deep.mkv"), shallow = dir.file("shallow.mkv");
+  const std::string codec = GetParam();
+  const std::string x265 = codec == "libx265" ? " -x265-params log-level=error" : "";
+  ffmpegMake(testSource("64x32", 25, 0.2) + " -pix_fmt yuv420p10le -c:v " + codec + x265, deep);
+  ffmpegMake(testSource("64x32", 25, 0.2) + " -pix_fmt yuv420p -c:v " + codec + x265, shallow);
+  VideoReader reader({deep, "", PackedDepth::SideBySide});
+  EXPECT_EQ(reader.info().bits, 10);
+  EXPECT_EQ(reader.info().pixelFormat, "yuv420p10le");
+  EXPECT_EQ(reader.depthBits(), 10);
   Frame f;
   int index = -1;
   ASSERT_TRUE(reader.read(f, index));
-  ASSERT_TRUE(reader.read(f, index));
-  EXPECT_EQ(f.depth.at<float>(2, 3), float((2 * kSize.width + 3 + 1) % 256));
+  EXPECT_GT(offGridShare(f.color), 0.5) << "10-bit samples decoded to 8 bits";
+  EXPECT_EQ(f.depthCodeMax, 1023.0);
+  // The same source in 8 bits lands on the grid: the measure tells the two apart.
+  VideoReader eight({shallow, "", PackedDepth::SideBySide});
+  EXPECT_EQ(eight.info().bits, 8);
+  ASSERT_TRUE(eight.read(f, index));
+  EXPECT_EQ(offGridShare(f.color), 0.0);
 }
 
-// Fails when Debian's OpenCV learns 16-bit grey writing (4.7+): then enable 16-bit depth.
-TEST(VideoCodecs, ThisOpenCvCannotWriteSixteenBitGrey) {
+INSTANTIATE_TEST_SUITE_P(Video, VideoTenBit, ::testing::Values("ffv1", "libx265"),
+                         [](const auto& info) { return std::string(info.param); });
+
+struct GreyDepthCase {
+  const char* pixFmt;
+  int bits;
+};
+
+class VideoGreyDepth : public ::testing::TestWithParam<GreyDepthCase> {};
+
+// Grey depth codes of 10, 12 or 16 bits (the extremes, and values whose bytes differ) read
+// exactly as coded.
+TEST_P(VideoGreyDepth, CodesReadExactly) {
+  const GreyDepthCase c = GetParam();
+  const int top = (1 << c.bits) - 1;
   TestDir dir;
-  cv::VideoWriter w;
-  const bool opened =
-      w.open(dir.file("d16.mkv"), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 10,
-             kSize, {cv::VIDEOWRITER_PROP_IS_COLOR, 0, cv::VIDEOWRITER_PROP_DEPTH, CV_16U});
-  EXPECT_FALSE(opened) << "OpenCV " CV_VERSION " writes CV_16UC1 video: 16-bit depth is possible";
+  const std::string color = dir.file("c.mkv"), depth = dir.file("d.mkv"), raw = dir.file("d.raw");
+  auto codes = [&](int k) {
+    cv::Mat m(kSize, CV_16U);
+    for (int i = 0; i < int(m.total()); ++i) m.at<uint16_t>(i) = uint16_t((977 * i + 4099 * k) % (top + 1));
+    m.at<uint16_t>(0) = 0;
+    m.at<uint16_t>(1) = 1;
+    m.at<uint16_t>(2) = uint16_t(std::min(257, top));
+    m.at<uint16_t>(3) = uint16_t(top);
+    m.at<uint16_t>(4) = uint16_t(top - 1);
+    return m;
+  };
+  test::writeRawFrames(raw, {codes(0), codes(1), codes(2)});  // little-endian, as gray*le wants
+  encodeRaw(raw, c.pixFmt, kSize, std::string("-c:v ffv1 -pix_fmt ") + c.pixFmt, depth);
+  writeLossless(color, kSize, 3, [](int k) { return colorPicture(kSize, k); });
+  VideoReader reader({color, depth, PackedDepth::None});
+  EXPECT_EQ(reader.depthBits(), c.bits);
+  Frame f;
+  int index = -1;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_TRUE(reader.read(f, index));
+    EXPECT_EQ(f.depthCodeMax, double(top));
+    cv::Mat want;
+    codes(k).convertTo(want, CV_32F);
+    EXPECT_EQ(cv::norm(f.depth, want, cv::NORM_INF), 0.0) << "frame " << k;
+    EXPECT_EQ(f.depth.at<float>(0, 3), float(top));
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Video, VideoGreyDepth,
+                         ::testing::Values(GreyDepthCase{"gray16le", 16}, GreyDepthCase{"gray12le", 12},
+                                           GreyDepthCase{"gray10le", 10}),
+                         [](const auto& info) { return std::string(info.param.pixFmt); });
+
+TEST(VideoReader, VariableFrameRateTimesAreThePacketTimes) {
+  TestDir dir;
+  const std::string path = dir.file("vfr.mkv");
+  // Every 4th frame from the second dropped: gaps of 2 frame durations.
+  ffmpegMake(testSource("64x32") + " -vf \"select='not(eq(mod(n\\,4)\\,1))'\" -fps_mode vfr"
+                                   " -c:v libx264 -bf 3 -g 12",
+             path);
+  std::vector<long long> pts = test::asIntegers(
+      test::probeValues(path, "-select_streams v -show_entries packet=pts", "pts"));
+  std::sort(pts.begin(), pts.end());  // presentation order
+  const std::vector<long long> durations = test::asIntegers(
+      test::probeValues(path, "-select_streams v -show_entries packet=duration", "duration"));
+  ASSERT_EQ(pts.size(), 37u);
+  VideoReader reader({path, "", PackedDepth::SideBySide});
+  ASSERT_EQ(reader.frameCount(), 37);
+  EXPECT_EQ(reader.info().timeBase.num, 1);
+  EXPECT_EQ(reader.info().timeBase.den, 1000);
+  std::set<int64_t> distinct;
+  for (int k = 0; k < 37; ++k) {
+    const VideoFrameTime t = reader.frameTime(k);
+    EXPECT_EQ(t.pts, pts[size_t(k)]) << "frame " << k;
+    const int64_t next = k + 1 < 37 ? pts[size_t(k + 1)] : pts.back() + durations.back();
+    EXPECT_EQ(t.duration, next - pts[size_t(k)]) << "frame " << k;
+    distinct.insert(t.duration);
+  }
+  EXPECT_EQ(distinct, (std::set<int64_t>{40, 80}));
+  EXPECT_EQ(int(readAll(reader).size()), 37);
+}
+
+// -------------------------------------------------------------------------------- errors
 
 TEST(VideoReader, MissingFileErrorNamesTheFile) {
   TestDir dir;
   const std::string path = dir.file("nothing.mp4");
-  EXPECT_EQ(messageOf([&] { VideoReader({path, "", PackedDepth::SideBySide}); }),
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({path, "", PackedDepth::SideBySide}); }),
             path + ": file not found");
 }
 
@@ -275,170 +436,118 @@ TEST(VideoReader, NotAVideoErrorNamesTheFile) {
   TestDir dir;
   const std::string path = dir.file("text.mp4");
   test::writeBytes(path, "this is not a video, just some text\n");
-  EXPECT_EQ(messageOf([&] { VideoReader({path, "", PackedDepth::SideBySide}); }),
-            path + ": not a video the FFmpeg backend can decode");
+  const std::string msg = ioErrorMessage([&] { VideoReader({path, "", PackedDepth::SideBySide}); });
+  EXPECT_EQ(msg.rfind(path + ": cannot open as video", 0), 0u) << msg;
 }
 
 TEST(VideoReader, DepthOfAnotherSizeErrorNamesBothFiles) {
   TestDir dir;
   const std::string color = dir.file("c.mkv"), depth = dir.file("d.mkv");
-  writeVideo(color, "FFV1", 25, kSize, true, 1, [](int k) { return colorBgr(kSize, k); });
-  writeVideo(depth, "FFV1", 25, cv::Size(20, 16), false, 1,
-             [](int k) { return depthGrey(cv::Size(20, 16), k); });
-  EXPECT_EQ(messageOf([&] { VideoReader({color, depth, PackedDepth::None}); }),
+  writeLossless(color, kSize, 1, [](int k) { return colorPicture(kSize, k); });
+  writeLossless(depth, cv::Size(20, 16), 1, [](int k) { return depthPicture(cv::Size(20, 16), k); });
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({color, depth, PackedDepth::None}); }),
             depth + ": depth video is 20x16, the color video " + color + " is 24x16");
 }
 
-TEST(VideoReader, OddWidthSideBySidePictureIsRefused) {
+TEST(VideoReader, OddPackedPicturesAreRefused) {
   TestDir dir;
-  const std::string path = dir.file("odd.y4m");
-  writeGreyY4m(path, cv::Size(7, 4), 8, 1);
-  const std::string msg = messageOf([&] { VideoReader({path, "", PackedDepth::SideBySide}); });
-  EXPECT_EQ(msg, path + ": side-by-side RGBD picture of odd width 7x4");
+  const std::string path = dir.file("odd.mkv");
+  writeLossless(path, cv::Size(7, 5), 1, [](int k) { return colorPicture(cv::Size(7, 5), k); });
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({path, "", PackedDepth::SideBySide}); }),
+            path + ": side-by-side RGBD picture of odd width 7x5");
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({path, "", PackedDepth::TopBottom}); }),
+            path + ": top-bottom RGBD picture of odd height 7x5");
 }
 
 TEST(VideoReader, NoDepthSourceIsRefused) {
   TestDir dir;
   const std::string color = dir.file("c.mkv");
-  writeVideo(color, "FFV1", 25, kSize, true, 1, [](int k) { return colorBgr(kSize, k); });
-  const std::string msg = messageOf([&] { VideoReader({color, "", PackedDepth::None}); });
-  EXPECT_EQ(msg, color + ": no depth: give a depth video or a packed RGBD layout");
+  writeLossless(color, kSize, 1, [](int k) { return colorPicture(kSize, k); });
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({color, "", PackedDepth::None}); }),
+            color + ": no depth: give a depth video or a packed RGBD layout");
 }
 
-TEST(VideoReader, DepthVideoEndingFirstNamesFileAndFrame) {
+// Known at open (the counts are exact): a shorter depth video is named with the frame where
+// it ends, a longer one with its count.
+TEST(VideoReader, DepthVideoOfAnotherLengthIsRefusedNamingIt) {
   TestDir dir;
-  const std::string color = dir.file("c.mkv"), depth = dir.file("d.mkv");
-  writeVideo(color, "FFV1", 25, kSize, true, 3, [](int k) { return colorBgr(kSize, k); });
-  writeVideo(depth, "FFV1", 25, kSize, false, 2, [](int k) { return depthGrey(kSize, k); });
-  VideoReader reader({color, depth, PackedDepth::None});
-  Frame f;
-  int index = -1;
-  ASSERT_TRUE(reader.read(f, index));
-  ASSERT_TRUE(reader.read(f, index));
-  EXPECT_EQ(messageOf([&] { reader.read(f, index); }),
-            "frame 2: " + depth + ": depth video ended before the color video");
+  const std::string color = dir.file("c.mkv"), shorter = dir.file("d2.mkv"), longer = dir.file("d4.mkv");
+  writeLossless(color, kSize, 3, [](int k) { return colorPicture(kSize, k); });
+  writeLossless(shorter, kSize, 2, [](int k) { return depthPicture(kSize, k); });
+  writeLossless(longer, kSize, 4, [](int k) { return depthPicture(kSize, k); });
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({color, shorter, PackedDepth::None}); }),
+            "frame 2: " + shorter + ": the depth video ends here, the color video " + color +
+                " has 3 frames");
+  EXPECT_EQ(ioErrorMessage([&] { VideoReader({color, longer, PackedDepth::None}); }),
+            longer + ": the depth video has 4 frames, the color video " + color + " 3");
 }
 
-// Float RGB frame k of the color pattern, with an alpha channel that must be dropped.
-cv::Mat floatRgba(cv::Size size, int k) {
-  cv::Mat m(size, CV_32FC4);
-  for (int y = 0; y < size.height; ++y)
-    for (int x = 0; x < size.width; ++x)
-      m.at<cv::Vec4f>(y, x) = cv::Vec4f(redAt(x, y, k) / 255.0f, greenAt(x, y, k) / 255.0f,
-                                        blueAt(x, y, k) / 255.0f, 0.25f);
-  return m;
-}
-
-TEST(VideoWriter, NoFileAtTheFinalPathBeforeCloseThenAllFramesInRgbOrder) {
+// A cut copy: the first half of a lossless video's bytes.
+TEST(VideoReader, TruncatedFileErrorNamesTheFileAndFrame) {
   TestDir dir;
-  const std::string path = dir.file("out/stereo.mkv");
-  VideoWriter writer(path, kSize, 24, "FFV1");
-  writer.write(floatRgba(kSize, 0), 0);
-  writer.write(colorBgr(kSize, 1).clone().setTo(0), 1);  // CV_8UC3 path: black
-  std::vector<cv::Mat> planes;
-  cv::split(colorBgr(kSize, 2), planes);
-  std::swap(planes[0], planes[2]);
-  cv::Mat rgb8;
-  cv::merge(planes, rgb8);
-  writer.write(rgb8, 2);
-  EXPECT_FALSE(fs::exists(path));
-  std::vector<std::string> pending;
-  for (const auto& e : fs::directory_iterator(dir.path / "out"))
-    pending.push_back(e.path().filename().string());
-  ASSERT_EQ(pending.size(), 1u);
-  EXPECT_EQ(pending[0].front(), '.');                                // hidden
-  EXPECT_EQ(fs::path(pending[0]).extension().string(), ".mkv");     // container by extension
-  writer.close();
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path / "out"), fs::directory_iterator()), 1);
-  cv::VideoCapture back(path, cv::CAP_FFMPEG);
-  cv::Mat bgr;
-  ASSERT_TRUE(back.read(bgr));
-  EXPECT_EQ(cv::norm(bgr, colorBgr(kSize, 0), cv::NORM_INF), 0.0);
-  ASSERT_TRUE(back.read(bgr));
-  EXPECT_EQ(cv::countNonZero(bgr.reshape(1)), 0);
-  ASSERT_TRUE(back.read(bgr));
-  EXPECT_EQ(cv::norm(bgr, colorBgr(kSize, 2), cv::NORM_INF), 0.0);
-  EXPECT_FALSE(back.read(bgr));
+  const std::string path = dir.file("cut.mkv");
+  ffmpegMake(testSource("64x32") + " -c:v ffv1", path);
+  test::truncateFile(path, fs::file_size(path) / 2);
+  const std::string msg = ioErrorMessage([&] { VideoReader({path, "", PackedDepth::SideBySide}); });
+  EXPECT_EQ(msg.rfind("frame ", 0), 0u) << msg;
+  EXPECT_TRUE(contains(msg, ": " + path + ": the file ends here")) << msg;
+  EXPECT_TRUE(contains(msg, "truncated?")) << msg;
 }
 
-TEST(VideoWriter, ClampsFloatValuesAndMapsNanToZero) {
+// The byte position and size of the video packet that holds the middle of the file.
+std::pair<long long, long long> middlePacket(const std::string& path) {
+  const std::string args = "-select_streams v -show_entries packet=pos,size";
+  const std::vector<long long> pos = test::asIntegers(test::probeValues(path, args, "pos"));
+  const std::vector<long long> size = test::asIntegers(test::probeValues(path, args, "size"));
+  const long long middle = (long long)fs::file_size(path) / 2;
+  for (size_t k = 0; k < pos.size(); ++k)
+    if (pos[k] + size[k] > middle) return {pos[k], size[k]};
+  throw std::runtime_error("no packet holds the middle of " + path);
+}
+
+void overwrite(const std::string& path, long long at, size_t count) {
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(std::streamoff(at));
+  f << std::string(count, 'x');
+}
+
+// Bytes overwritten inside a frame's data decode without an error: Matroska's demuxer does
+// not check its CRC-32 elements and ffv1 (version 1, ffmpeg's default) has no checksum, so
+// FFmpeg cannot tell damage from pictures. The damaged frames differ from the intact ones.
+// (Should FFmpeg or the reader learn to detect it, this test fails: expect the error then.)
+TEST(VideoReader, BytesOverwrittenInAFramesDataDecodeWithoutAnError) {
   TestDir dir;
-  const std::string path = dir.file("clamp.mkv");
-  cv::Mat image(kSize, CV_32FC3, cv::Scalar(-0.5, 0.5, 7.0));  // R, G, B
-  image.at<cv::Vec3f>(0, 0) = cv::Vec3f(std::nanf(""), 1.0f, 0.0f);
-  VideoWriter writer(path, kSize, 24, "FFV1");
-  writer.write(image, 0);
-  writer.close();
-  cv::VideoCapture back(path, cv::CAP_FFMPEG);
-  cv::Mat bgr;
-  ASSERT_TRUE(back.read(bgr));
-  EXPECT_EQ(bgr.at<cv::Vec3b>(1, 1), cv::Vec3b(255, 128, 0));
-  EXPECT_EQ(bgr.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 255, 0));
+  const std::string intact = dir.file("intact.mkv"), damaged = dir.file("damaged.mkv");
+  ffmpegMake(testSource("64x32") + " -c:v ffv1", intact);
+  fs::copy_file(intact, damaged);
+  const auto [pos, size] = middlePacket(damaged);
+  overwrite(damaged, pos + size / 2, 16);
+  VideoReader good({intact, "", PackedDepth::SideBySide}), bad({damaged, "", PackedDepth::SideBySide});
+  EXPECT_EQ(bad.frameCount(), 50);
+  const std::vector<Frame> a = readAll(good), b = readAll(bad);
+  ASSERT_EQ(a.size(), 50u);
+  ASSERT_EQ(b.size(), 50u);
+  int differing = 0;
+  for (size_t k = 0; k < a.size(); ++k) differing += codeDifference(a[k].color, b[k].color) > 0;
+  EXPECT_GT(differing, 0) << "the overwritten bytes changed no picture";
 }
 
-TEST(VideoWriter, RemovesTheTemporaryFileWhenNotClosed) {
+// Bytes overwritten across packets and their Matroska headers: the demuxer skips to the
+// next cluster it can parse, without an error, so the frames in between are gone and the
+// later ones are numbered as a player shows them, one cluster early. The reader counts what
+// FFmpeg reads (and cannot tell this from a file with fewer frames).
+TEST(VideoReader, BytesOverwrittenAcrossPacketsLoseTheirFramesWithoutAnError) {
   TestDir dir;
-  {
-    VideoWriter writer(dir.file("abandoned.mp4"), kSize, 24, "mp4v");
-    writer.write(floatRgba(kSize, 0), 0);
-    EXPECT_EQ(dir.entries().size(), 1u);
-  }
-  EXPECT_TRUE(dir.entries().empty());
-}
-
-TEST(VideoWriter, RefusesAnOddSize) {
-  TestDir dir;
-  const std::string path = dir.file("odd.mkv");
-  const std::string msg = messageOf([&] { VideoWriter(path, cv::Size(25, 16), 24, "FFV1"); });
-  EXPECT_EQ(msg.rfind(path + ": video size 25x16 must be positive and even", 0), 0u) << msg;
-  EXPECT_TRUE(dir.entries().empty());
-}
-
-TEST(VideoWriter, UnwritableCodecErrorNamesTheFileAndListsWritableOnes) {
-  TestDir dir;
-  const std::string path = dir.file("x.mkv");
-  const std::string msg = messageOf([&] { VideoWriter(path, kSize, 24, "ZZZZ"); });
-  EXPECT_EQ(msg.rfind(path + ": FFmpeg cannot write codec \"ZZZZ\" into \".mkv\"", 0), 0u) << msg;
-  EXPECT_NE(msg.find("FFV1"), std::string::npos) << msg;
-  EXPECT_TRUE(dir.entries().empty());
-}
-
-TEST(VideoWriter, ImageOfAnotherSizeErrorNamesFileAndFrame) {
-  TestDir dir;
-  const std::string path = dir.file("x.mkv");
-  VideoWriter writer(path, kSize, 24, "FFV1");
-  EXPECT_EQ(messageOf([&] { writer.write(floatRgba(cv::Size(8, 8), 0), 17); }),
-            "frame 17: " + path + ": image is 8x8, the video 24x16");
-}
-
-TEST(VideoWriter, CloseWithoutFramesFailsAndLeavesNothing) {
-  TestDir dir;
-  const std::string path = dir.file("empty.mkv");
-  VideoWriter writer(path, kSize, 24, "FFV1");
-  EXPECT_EQ(messageOf([&] { writer.close(); }), path + ": no frames were written");
-  EXPECT_TRUE(dir.entries().empty());
-}
-
-TEST(VideoCodecs, ListsWritableCodecsPerContainer) {
-  for (const char* container : {".mp4", ".avi", ".mkv", ".mov", ".webm"}) {
-    const std::vector<std::string> codecs = writableVideoCodecs(container);
-    std::string line;
-    for (const std::string& c : codecs) line += " " + c;
-    std::cout << "[ codecs   ] " << container << ":" << line << "  (default "
-              << defaultVideoCodec(container) << ")" << std::endl;
-    if (std::string(container) == ".avi" || std::string(container) == ".mkv") {
-      EXPECT_FALSE(codecs.empty()) << container;
-    }
-  }
-}
-
-TEST(VideoCodecs, DefaultsAreLosslessForMkvAndMjpegForAvi) {
-  EXPECT_EQ(defaultVideoCodec(".mkv"), "FFV1");
-  EXPECT_EQ(defaultVideoCodec("AVI"), "MJPG");
-  const std::vector<std::string> mp4 = writableVideoCodecs(".mp4");
-  const bool h264 = std::find(mp4.begin(), mp4.end(), "avc1") != mp4.end();
-  EXPECT_EQ(defaultVideoCodec(".mp4"), h264 ? "avc1" : "mp4v");
-  EXPECT_THROW(defaultVideoCodec(".xyz"), IoError);
+  const std::string path = dir.file("damaged.mkv");
+  ffmpegMake(testSource("64x32") + " -c:v ffv1", path);
+  overwrite(path, (long long)fs::file_size(path) / 2, 2000);
+  const std::vector<std::string> counted = test::probeValues(
+      path, "-count_frames -select_streams v -show_entries stream=nb_read_frames", "nb_read_frames");
+  ASSERT_EQ(counted.size(), 1u);
+  VideoReader reader({path, "", PackedDepth::SideBySide});
+  EXPECT_LT(reader.frameCount(), 50);
+  EXPECT_EQ(reader.frameCount(), std::stoi(counted[0]));
+  EXPECT_EQ(int(readAll(reader).size()), reader.frameCount());
 }
 
 }  // namespace
