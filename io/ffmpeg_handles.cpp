@@ -1,5 +1,6 @@
 #include "io/ffmpeg_handles.h"
 
+#include <cstdarg>
 #include <cstdlib>
 #include <mutex>
 
@@ -40,10 +41,41 @@ int pixelBits(AVPixelFormat format) {
   return bits > 0 ? bits : 8;
 }
 
+namespace {
+
+thread_local LogErrors* tCapture = nullptr;
+bool gForward = false;
+
+void logCallback(void* avcl, int level, const char* fmt, va_list args) {
+  if (tCapture && level <= AV_LOG_ERROR && tCapture->first.empty()) {
+    char line[1024];
+    int prefix = 1;
+    va_list copy;
+    va_copy(copy, args);
+    av_log_format_line2(avcl, level, fmt, copy, line, sizeof line, &prefix);
+    va_end(copy);
+    tCapture->first = line;
+    while (!tCapture->first.empty() && (tCapture->first.back() == '\n' || tCapture->first.back() == ' '))
+      tCapture->first.pop_back();
+  }
+  if (gForward) av_log_default_callback(avcl, level, fmt, args);
+}
+
+}  // namespace
+
+LogErrors::LogErrors() {
+  quietLogOnce();
+  tCapture = this;
+}
+
+LogErrors::~LogErrors() { tCapture = nullptr; }
+
 void quietLogOnce() {
   static std::once_flag once;
   std::call_once(once, [] {
-    if (!std::getenv("S3D_FFMPEG_LOG")) av_log_set_level(AV_LOG_QUIET);
+    gForward = std::getenv("S3D_FFMPEG_LOG") != nullptr;
+    av_log_set_level(AV_LOG_INFO);
+    av_log_set_callback(logCallback);
   });
 }
 

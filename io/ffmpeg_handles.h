@@ -52,8 +52,19 @@ Input openInput(const std::string& path, int& error);
 // Bits per sample of a pixel format (the deepest component).
 int pixelBits(AVPixelFormat format);
 
-// The FFmpeg log quiet unless S3D_FFMPEG_LOG is set (its messages name no file and would
-// repeat what our errors say).
+// FFmpeg's log goes through s3d: quiet unless S3D_FFMPEG_LOG is set (its messages name no
+// file and would repeat what our errors say), and an error it logs on a thread that holds a
+// LogErrors is kept there, so that damage a demuxer reads past (Matroska skips to the next
+// cluster it can parse) becomes an error naming the file instead of frames silently lost.
 void quietLogOnce();
+
+// While alive, keeps the first error (AV_LOG_ERROR or worse) FFmpeg logs on this thread.
+struct LogErrors {
+  std::string first;
+  LogErrors();
+  ~LogErrors();
+  LogErrors(const LogErrors&) = delete;
+  LogErrors& operator=(const LogErrors&) = delete;
+};
 
 }  // namespace s3d::ffmpeg

@@ -107,8 +107,14 @@ struct Stream {
   // A read error before the end is a truncated or corrupt file.
   void scan() {
     std::vector<int64_t> times;
+    ffmpeg::LogErrors logged;
     for (;;) {
       const int err = av_read_frame(fmt.get(), packet.get());
+      if (!logged.first.empty())  // a demuxer that reads past damage says so in its log
+        throw ioError(path, int(times.size()),
+                      std::string(err == AVERROR_EOF ? "the file ends here (truncated?)"
+                                                     : "the file is damaged here") +
+                          ": FFmpeg says \"" + logged.first + "\"");
       if (err == AVERROR_EOF) break;
       if (err < 0)
         throw ioError(path, int(times.size()),
@@ -303,7 +309,7 @@ const cv::Mat& toRgb(Stream& s, int bits) {
   const AVPixelFormat src = AVPixelFormat(f.format);
   const AVPixelFormat dst = rgbFormat(bits);
   s.scale.reset(sws_getCachedContext(s.scale.release(), f.width, f.height, src, f.width, f.height,
-                                     dst, SWS_BILINEAR, nullptr, nullptr, nullptr));
+                                     dst, SWS_BILINEAR | SWS_ACCURATE_RND, nullptr, nullptr, nullptr));
   if (!s.scale) throw ioError(s.path, s.next - 1, std::string("cannot convert pixels from ") +
                                                        av_get_pix_fmt_name(src));
   const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(src);

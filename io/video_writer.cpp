@@ -205,7 +205,7 @@ void VideoWriter::Impl::openEncoder() {
     av_dict_set(&video->metadata, "stereo_mode", mode, 0);
 
   scale.reset(sws_getContext(size.width, size.height, wide ? AV_PIX_FMT_RGB48 : AV_PIX_FMT_RGB24,
-                             size.width, size.height, pix, SWS_BILINEAR,
+                             size.width, size.height, pix, SWS_BILINEAR | SWS_ACCURATE_RND,
                              nullptr, nullptr, nullptr));
   if (!scale) throw fileError(path, std::string("cannot convert RGB to ") + av_get_pix_fmt_name(pix));
   if (!rgb)

@@ -83,10 +83,12 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
+// Every frame, each in planes of its own (read() reuses the planes of the Frame it is given).
 std::vector<Frame> readAll(VideoReader& reader) {
   std::vector<Frame> frames;
-  Frame f;
-  for (int index = -1; reader.read(f, index);) {
+  for (int index = -1;;) {
+    Frame f;
+    if (!reader.read(f, index)) break;
     EXPECT_EQ(index, int(frames.size()));
     frames.push_back(f);
   }
@@ -532,22 +534,18 @@ TEST(VideoReader, BytesOverwrittenInAFramesDataDecodeWithoutAnError) {
   EXPECT_GT(differing, 0) << "the overwritten bytes changed no picture";
 }
 
-// Bytes overwritten across packets and their Matroska headers: the demuxer skips to the
-// next cluster it can parse, without an error, so the frames in between are gone and the
-// later ones are numbered as a player shows them, one cluster early. The reader counts what
-// FFmpeg reads (and cannot tell this from a file with fewer frames).
-TEST(VideoReader, BytesOverwrittenAcrossPacketsLoseTheirFramesWithoutAnError) {
+// Bytes overwritten across packets: the Matroska demuxer logs the broken element and skips to
+// the next cluster it can parse. The reader's packet scan hears that error and refuses the
+// file, naming it and the frame where the damage starts, instead of numbering the later frames
+// one cluster early.
+TEST(VideoReader, BytesOverwrittenAcrossPacketsAreAnErrorNamingFileAndFrame) {
   TestDir dir;
   const std::string path = dir.file("damaged.mkv");
   ffmpegMake(testSource("64x32") + " -c:v ffv1", path);
   overwrite(path, (long long)fs::file_size(path) / 2, 2000);
-  const std::vector<std::string> counted = test::probeValues(
-      path, "-count_frames -select_streams v -show_entries stream=nb_read_frames", "nb_read_frames");
-  ASSERT_EQ(counted.size(), 1u);
-  VideoReader reader({path, "", PackedDepth::SideBySide});
-  EXPECT_LT(reader.frameCount(), 50);
-  EXPECT_EQ(reader.frameCount(), std::stoi(counted[0]));
-  EXPECT_EQ(int(readAll(reader).size()), reader.frameCount());
+  const std::string msg = ioErrorMessage([&] { VideoReader({path, "", PackedDepth::SideBySide}); });
+  EXPECT_EQ(msg.rfind("frame ", 0), 0u) << msg;
+  EXPECT_TRUE(contains(msg, ": " + path + ": the file is damaged here")) << msg;
 }
 
 }  // namespace
