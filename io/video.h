@@ -145,6 +145,8 @@ struct VideoWriteSettings {
   VideoColorTags color;      // tags the output carries (and the RGB -> YUV conversion uses)
   VideoStereoMode stereo = VideoStereoMode::Mono;
   StreamCopy copy;
+  int64_t originPts = 0;  // subtracted from the times given to write() and from the copied
+                          // streams' (a run over part of a video starts at 0)
   int bits = 8;  // the pictures' precision: the default pixel format keeps up to it
 };
 

@@ -328,7 +328,7 @@ VideoWriter::VideoWriter(const std::string& path, cv::Size size, const VideoWrit
   if (!(settings.frameRate.value() > 0)) throw fileError(path, "frame rate must be positive");
   if (m.settings.timeBase.num <= 0 || m.settings.timeBase.den <= 0)
     m.settings.timeBase = {settings.frameRate.den, settings.frameRate.num};
-  if (!settings.copy.path.empty() && !settings.copy.wholeFile) m.offset = settings.copy.startPts;
+  m.offset = settings.originPts;
   const fs::path target(path);
   std::error_code ec;
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);

@@ -63,14 +63,19 @@ VideoWriteSettings videoWriteSettings(const VideoOutputOptions& o, const VideoRe
     s.frameRate = info.frameRate.num > 0 ? info.frameRate : rateOf(input->fps());
     s.timeBase = info.timeBase;
   }
-  if (!o.noAudio && !frames.empty()) {
+  if (frames.empty()) return s;
+  const VideoFrameTime first = input->frameTime(frames.front());
+  const VideoFrameTime last = input->frameTime(frames.back());
+  const bool whole = frames.front() == 0 && frames.back() == input->frameCount() - 1;
+  // A whole run keeps the source's times; a range or a chunk starts at 0, so that chunks
+  // join with the concat demuxer (which places each file after the one before).
+  if (!whole) s.originPts = first.pts;
+  if (!o.noAudio) {
     s.copy.path = inputPath;
     s.copy.timeBase = info.timeBase;
-    const VideoFrameTime first = input->frameTime(frames.front());
-    const VideoFrameTime last = input->frameTime(frames.back());
     s.copy.startPts = first.pts;
     s.copy.endPts = last.pts + last.duration;
-    s.copy.wholeFile = frames.front() == 0 && frames.back() == input->frameCount() - 1;
+    s.copy.wholeFile = whole;
   }
   return s;
 }

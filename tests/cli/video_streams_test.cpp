@@ -33,9 +33,11 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-// One value of the first video stream, as ffprobe names it (width, pix_fmt, color_space, ...).
+// One value of the first video stream, as ffprobe names it (width, pix_fmt, color_space, ...;
+// or a whole section=entry such as stream_tags=stereo_mode).
 std::string videoEntry(const fs::path& file, const std::string& entry) {
-  const auto v = lines(shell("ffprobe -v error -select_streams v:0 -show_entries stream=" + entry +
+  const std::string spec = entry.find('=') == std::string::npos ? "stream=" + entry : entry;
+  const auto v = lines(shell("ffprobe -v error -select_streams v:0 -show_entries " + spec +
                              " -of default=nw=1:nk=1 " + q(file)));
   return v.empty() ? "" : v.front();
 }
@@ -44,11 +46,23 @@ int decodedFrames(const fs::path& file) {
   return std::stoi(videoEntry(file, "nb_read_frames -count_frames"));
 }
 
-// Each packet of the streams `select` (a, s, v) as "pts,md5" or just the md5.
+// Each packet of the streams `select` (a, s, v) as "pts,MD5:..." or just the hash (lines
+// of packet side data, such as AAC's skip samples, left out).
 std::vector<std::string> packets(const fs::path& file, const std::string& select, bool withPts) {
-  return lines(shell("ffprobe -v error -select_streams " + select +
-                     " -show_packets -show_data_hash md5 -show_entries packet=" +
-                     (withPts ? "pts_time," : "") + "data_hash -of csv=p=0 " + q(file)));
+  // ffprobe prints a packet with side data as two lines: "pts,<side data...>" and ",MD5:...".
+  std::vector<std::string> out;
+  std::string sidePts;
+  for (const std::string& l : lines(shell("ffprobe -v error -select_streams " + select +
+                                          " -show_packets -show_data_hash md5 -show_entries packet=" +
+                                          (withPts ? "pts_time," : "") + "data_hash -of csv=p=0 " + q(file)))) {
+    const size_t hash = l.find("MD5:");
+    if (hash == std::string::npos) {
+      sidePts = l.substr(0, l.find(','));
+      continue;
+    }
+    out.push_back((withPts && l[0] == ',' ? sidePts : "") + l.substr(0, hash + 36));
+  }
+  return out;
 }
 
 // Each decoded video frame as "pts,md5" (framemd5 on the stream's time base).
@@ -106,8 +120,9 @@ TEST_F(VideoStreams, HalfSideBySideKeepsSizeRateColourTagsAndTheAudio) {
   EXPECT_GT(audioIn.size(), 80u);
   EXPECT_EQ(audioOut, audioIn) << "the audio packets are copied unchanged, with their times";
   // H.264's frame-packing SEI tells a player the layout even in MP4.
-  EXPECT_NE(shell("ffprobe -v error -select_streams v -show_entries stream_side_data=type -of csv " +
-                  q(out)).find("side by side"), std::string::npos);
+  EXPECT_NE(shell("ffprobe -v error -select_streams v -read_intervals %+#1 -show_frames "
+                  "-show_entries frame_side_data=side_data_type -of csv " + q(out)).find("Stereo 3D"),
+            std::string::npos);
 }
 
 TEST_F(VideoStreams, MatroskaCarriesTheStereoMode) {
@@ -138,7 +153,8 @@ TEST_F(VideoStreams, AFrameRangeTakesTheAudioOfItsSpan) {
 TEST_F(VideoStreams, NoAudioLeavesTheStreamsOut) {
   const fs::path out = dir_ / "silent.mkv";
   ASSERT_EQ(convert(color_, out, "--no-audio").exitCode, 0);
-  EXPECT_EQ(lines(shell("ffprobe -v error -show_entries stream=codec_type -of csv=p=0 " + q(out))),
+  EXPECT_EQ(lines(shell("ffprobe -v error -show_entries stream=codec_type -of default=nw=1:nk=1 " +
+                        q(out))),
             std::vector<std::string>{"video"});
 }
 

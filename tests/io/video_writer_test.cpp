@@ -346,6 +346,7 @@ void writeSpan(const std::string& source, const std::string& out, int first, int
   s.timeBase = reader.info().timeBase;
   const VideoFrameTime end = reader.frameTime(last);
   s.copy = {source, reader.info().timeBase, reader.frameTime(first).pts, end.pts + end.duration, wholeFile};
+  if (!wholeFile) s.originPts = reader.frameTime(first).pts;  // the span starts at 0
   VideoWriter writer(out, cv::Size(32, 16), s);
   for (int k = first; k <= last; ++k)
     writer.write(cv::Mat(16, 32, CV_8UC3, cv::Scalar::all(4 * k)), k, reader.frameTime(k));
