@@ -26,12 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-IoError fileError(const std::string& path, const std::string& problem) {
-  return IoError(path + ": " + problem);
-}
-
-std::string sizeText(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
-
 // A packet's place on the timeline: pts, else dts (streams without reordering).
 int64_t packetTime(const AVPacket& p) { return p.pts != AV_NOPTS_VALUE ? p.pts : p.dts; }
 

@@ -27,12 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-IoError fileError(const std::string& path, const std::string& problem) {
-  return IoError(path + ": " + problem);
-}
-
-std::string sizeText(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
-
 std::atomic<unsigned long> tempCounter{0};
 
 // A hidden sibling that keeps the extension, as io/atomic_file.cpp names its temporaries.
