@@ -139,6 +139,12 @@ void VideoWriter::Impl::openEncoder() {
   const AVCodec* codec = chosen.codec;
   const std::string name = codec->name;
   const AVPixelFormat pix = chosen.pixelFormat;
+  if (avformat_query_codec(oc->oformat, codec->id, FF_COMPLIANCE_NORMAL) == 0) {
+    const std::string ext = fs::path(path).extension().string();
+    std::string can;
+    for (const std::string& c : writableVideoCodecs(ext)) can.append(can.empty() ? "" : ", ").append(c);
+    throw fileError(path, "a " + ext + " file cannot hold " + name + " (it can: " + can + ")");
+  }
   enc.reset(avcodec_alloc_context3(codec));
   const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(pix);
   if ((size.width % (1 << d->log2_chroma_w)) || (size.height % (1 << d->log2_chroma_h)))

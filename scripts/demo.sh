@@ -23,7 +23,8 @@ cat <<MSG
 Demo outputs (under $out/):
   render/center.####.exr         the rendered clip, 48 frames (color + Z + id, rig in the header)
   render/display.####.png        the center view tone-mapped for display
-  render/left.####.exr, right.*  true two-eye renders of the same frames
+  render/left.####.exr, right.*  true two-eye renders of the same frames (scene-referred)
+  render/left.####.png, right.*  the true eyes through the post chain, for display
   eyes/left.####.exr, right.*    the eyes s3d synthesized from the center view
   diagnostics/                   hole classes, parallax, clamps, previews per frame
   stats.json, summary.json       per-frame statistics and the run summary

@@ -120,6 +120,12 @@ TEST(VideoWriter, UnknownCodecErrorNamesTheFile) {
                 "--codec zzz: no such video encoder");
 }
 
+TEST(VideoWriter, CodecTheContainerCannotHoldErrorNamesTheFileAndWhatItCan) {
+  TestDir dir;
+  expectRefused(dir, dir.file("x.mp4"), kSize, settingsFor("ffv1"),
+                "a .mp4 file cannot hold ffv1 (it can: libx264");
+}
+
 TEST(VideoWriter, PixelFormatTheEncoderDoesNotTakeErrorNamesTheFile) {
   TestDir dir;
   VideoWriteSettings s = settingsFor("libx264");
