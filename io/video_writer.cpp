@@ -249,6 +249,12 @@ void VideoWriter::Impl::openCopy() {
     copy.outIndex[k] = o->index;
   }
   copy.done = !copy.any();
+  if (!copy.done && !copy.span.wholeFile) {
+    // Start reading near the span (a second before it; what comes before is skipped below),
+    // not at the top of a file whose span may be hours in.
+    const int64_t start = av_rescale_q(copy.span.startPts, toAv(copy.span.timeBase), AV_TIME_BASE_Q);
+    av_seek_frame(copy.in.get(), -1, std::max<int64_t>(start - AV_TIME_BASE, 0), AVSEEK_FLAG_BACKWARD);
+  }
 }
 
 void VideoWriter::Impl::muxPacket(AVPacket* p) {
