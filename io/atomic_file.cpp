@@ -30,6 +30,8 @@ fs::path tempSibling(const fs::path& target) {
 
 }  // namespace
 
+std::string temporaryPathFor(const std::string& path) { return tempSibling(fs::path(path)).string(); }
+
 void writeAtomically(const std::string& path,
                      const std::function<void(const std::string&)>& write) {
   const fs::path target(path);

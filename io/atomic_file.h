@@ -12,6 +12,11 @@ namespace s3d {
 // it to `path`. If write throws, the temporary file is removed and the exception propagates.
 void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write);
 
+// A fresh temporary name for `path` in its folder, the one writeAtomically writes to
+// (".<stem>.tmp-<pid>-<n><ext>": hidden, keeping the extension), for a writer that keeps its
+// file open across calls (a video) and renames it itself.
+std::string temporaryPathFor(const std::string& path);
+
 // Writes `text` to `path` atomically. Throws IoError "<path><context>: cannot write the file"
 // (context e.g. " (frame 12)", may be empty).
 void writeTextFile(const std::string& path, const std::string& text, const std::string& context = "");

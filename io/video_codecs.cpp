@@ -128,6 +128,11 @@ ChosenEncoding chooseEncoding(const std::string& path, const VideoWriteSettings&
   }
   ChosenEncoding out;
   out.codec = avcodec_find_encoder_by_name(name.c_str());
+  const std::string ext = std::filesystem::path(path).extension().string();
+  const AVOutputFormat* container = av_guess_format(nullptr, ("x" + ext).c_str(), nullptr);
+  if (container && avformat_query_codec(container, out.codec->id, FF_COMPLIANCE_NORMAL) == 0)
+    throw IoError(path + ": a " + ext + " file cannot hold " + name + " (it can: " +
+                  joined(writableVideoCodecs(ext)) + ")");
   if (settings.encode.pixelFormat.empty()) {
     out.pixelFormat = defaultPixelFormat(*out.codec, settings.bits);
     return out;

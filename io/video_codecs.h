@@ -16,7 +16,8 @@ namespace s3d {
 AVPixelFormat defaultPixelFormat(const AVCodec& codec, int bits);
 
 // The encoder and pixel format a writer of `path` with these settings uses. Throws IoError
-// naming the file for an unknown encoder or a pixel format it does not take.
+// naming the file for an unknown encoder, one the container cannot hold (listing those it
+// can), or a pixel format the encoder does not take.
 struct ChosenEncoding {
   const AVCodec* codec = nullptr;
   AVPixelFormat pixelFormat = AV_PIX_FMT_NONE;

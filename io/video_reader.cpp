@@ -9,7 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
+#include <cstdio>
 #include <filesystem>
 
 #include "io/ffmpeg_handles.h"
@@ -17,7 +17,6 @@
 #include "io/video.h"
 
 extern "C" {
-#include <libavutil/imgutils.h>
 #include <libavutil/pixdesc.h>
 }
 
@@ -154,8 +153,11 @@ struct Stream {
                         " s of frames): truncated?");
   }
 
+  // The average frame rate, else the stream's base rate (0/0 when it has neither).
+  AVRational rate() const { return st->avg_frame_rate.num > 0 ? st->avg_frame_rate : st->r_frame_rate; }
+
   int64_t frameDuration() const {
-    const AVRational rate = st->avg_frame_rate.num > 0 ? st->avg_frame_rate : st->r_frame_rate;
+    const AVRational rate = this->rate();
     if (rate.num <= 0 || rate.den <= 0) return lastDuration;
     return av_rescale_q(1, av_inv_q(rate), st->time_base);
   }
@@ -320,20 +322,25 @@ void colorFromRgb(const cv::Mat& rgb, cv::Mat& out) {
   rgb.convertTo(out, CV_32F, rgb.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0);
 }
 
+// Scaled codes rounded to whole ones in [0, top] (a scale to 10 or 12 bits is not exact).
+void roundCodes(cv::Mat& codes, float top) {
+  for (int y = 0; y < codes.rows; ++y) {
+    float* p = codes.ptr<float>(y);
+    for (int x = 0; x < codes.cols; ++x) p[x] = std::clamp(std::nearbyint(p[x]), 0.0f, top);
+  }
+}
+
 // The red channel as integer codes 0..2^bits-1.
 void depthFromRgb(const cv::Mat& rgb, int bits, cv::Mat& out) {
   cv::Mat r;
   cv::extractChannel(rgb, r, 0);
-  if (rgb.depth() == CV_16U)
-    r.convertTo(out, CV_32F, double((1 << bits) - 1) / 65535.0);
-  else
+  if (rgb.depth() != CV_16U) {
     r.convertTo(out, CV_32F);
-  if (rgb.depth() == CV_16U) {  // round to whole codes (the scale is not exact for 10-12 bits)
-    for (int y = 0; y < out.rows; ++y) {
-      float* p = out.ptr<float>(y);
-      for (int x = 0; x < out.cols; ++x) p[x] = std::nearbyint(p[x]);
-    }
+    return;
   }
+  const double top = double((1 << bits) - 1);
+  r.convertTo(out, CV_32F, top / 65535.0);
+  roundCodes(out, float(top));
 }
 
 // A planar YUV picture (native endian) whose luma is the depth: FFmpeg's YUV formats with
@@ -346,30 +353,20 @@ bool isPlanarYuv(AVPixelFormat f) {
          d->comp[0].plane == 0;
 }
 
-// The luma of a YUV depth picture as full-range codes 0..2^bits-1: limited-range luma
-// (16..235 at 8 bits, scaled by 2^(bits-8) above) is expanded and rounded, as the red channel
-// of the RGB conversion of a grey picture would be, without converting the chroma.
-void depthFromLuma(const AVFrame& f, int bits, cv::Mat& out) {
-  const bool wide = bits > 8;
-  cv::Mat plane(f.height, f.width, wide ? CV_16U : CV_8U, f.data[0], size_t(f.linesize[0]));
-  if (f.color_range == AVCOL_RANGE_JPEG) {
+// The first plane of a grey or planar YUV depth picture as codes 0..2^bits-1: a grey
+// picture's samples, or the luma in full range; limited-range luma (16..235 at 8 bits, scaled
+// by 2^(bits-8) above) is expanded and rounded, as the red channel of the RGB conversion of a
+// grey picture would be, without converting the chroma.
+void depthFromPlane(const AVFrame& f, int bits, bool limited, cv::Mat& out) {
+  cv::Mat plane(f.height, f.width, bits > 8 ? CV_16U : CV_8U, f.data[0], size_t(f.linesize[0]));
+  if (!limited) {
     plane.convertTo(out, CV_32F);
     return;
   }
   const double unit = double(1 << (bits - 8)), top = double((1 << bits) - 1);
   const double scale = top / (219.0 * unit), offset = -16.0 * unit * scale;
   plane.convertTo(out, CV_32F, scale, offset);
-  for (int y = 0; y < out.rows; ++y) {
-    float* p = out.ptr<float>(y);
-    for (int x = 0; x < out.cols; ++x) p[x] = std::clamp(std::nearbyint(p[x]), 0.0f, float(top));
-  }
-}
-
-// A grey picture's samples as coded (8 or 9-16 bits, native endian planes).
-void depthFromGrey(const AVFrame& f, cv::Mat& out) {
-  const bool wide = ffmpeg::pixelBits(AVPixelFormat(f.format)) > 8;
-  cv::Mat plane(f.height, f.width, wide ? CV_16U : CV_8U, f.data[0], size_t(f.linesize[0]));
-  plane.convertTo(out, CV_32F);
+  roundCodes(out, float(top));
 }
 
 }  // namespace
@@ -446,7 +443,7 @@ VideoReader::VideoReader(const VideoSource& src) : impl_(std::make_unique<Impl>(
   m.info.pixelFormat = pix ? pix : "?";
   m.info.bits = ffmpeg::pixelBits(AVPixelFormat(par.format));
   m.info.timeBase = {st.time_base.num, st.time_base.den};
-  const AVRational rate = st.avg_frame_rate.num > 0 ? st.avg_frame_rate : st.r_frame_rate;
+  const AVRational rate = m.color.rate();
   m.info.frameRate = {rate.num, rate.den};
   m.info.color = {int(par.color_primaries), int(par.color_trc), int(par.color_space),
                   int(par.color_range)};
@@ -501,11 +498,12 @@ bool VideoReader::read(Frame& out, int& index) {
     if (!m.depth.decodeWanted())
       throw ioError(m.depth.path, index, "depth video ended before the color video");
     colorFromRgb(toRgb(m.color, bits), out.color);
-    const AVPixelFormat depthFormat = AVPixelFormat(m.depth.frame->format);
+    const AVFrame& d = *m.depth.frame;
+    const AVPixelFormat depthFormat = AVPixelFormat(d.format);
     if (isGrey(depthFormat))
-      depthFromGrey(*m.depth.frame, out.depth);
+      depthFromPlane(d, m.depthBits, false, out.depth);
     else if (isPlanarYuv(depthFormat))
-      depthFromLuma(*m.depth.frame, m.depthBits, out.depth);
+      depthFromPlane(d, m.depthBits, d.color_range != AVCOL_RANGE_JPEG, out.depth);
     else
       depthFromRgb(toRgb(m.depth, m.depthBits), m.depthBits, out.depth);
     av_frame_unref(m.depth.frame.get());

@@ -3,22 +3,19 @@
 // and subtitle packets of a source file copied unchanged (the span that goes with the frames).
 // The file is a hidden temporary until close() renames it into place.
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <map>
 
+#include "io/atomic_file.h"
 #include "io/ffmpeg_handles.h"
 #include "io/io_error.h"
 #include "io/video.h"
 #include "io/video_codecs.h"
 
 extern "C" {
-#include <libavutil/opt.h>
 #include <libavutil/pixdesc.h>
 }
 
@@ -26,16 +23,6 @@ namespace s3d {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::atomic<unsigned long> tempCounter{0};
-
-// A hidden sibling that keeps the extension, as io/atomic_file.cpp names its temporaries.
-fs::path tempSibling(const fs::path& target) {
-  std::string name = ".";
-  name.append(target.stem().string()).append(".tmp-").append(std::to_string(::getpid()));
-  name.append("-").append(std::to_string(tempCounter.fetch_add(1))).append(target.extension().string());
-  return target.parent_path() / name;
-}
 
 AVRational toAv(Rational r) { return AVRational{r.num, r.den}; }
 
@@ -78,7 +65,6 @@ int framePackingType(VideoStereoMode mode) {
 
 // The source's audio and subtitle streams, read packet by packet as the video advances.
 struct CopiedStreams {
-  std::string path;
   ffmpeg::Input in;
   std::vector<int> outIndex;  // per source stream: the output stream, -1 = not copied
   ffmpeg::Packet pending{av_packet_alloc()};
@@ -139,12 +125,6 @@ void VideoWriter::Impl::openEncoder() {
   const AVCodec* codec = chosen.codec;
   const std::string name = codec->name;
   const AVPixelFormat pix = chosen.pixelFormat;
-  if (avformat_query_codec(oc->oformat, codec->id, FF_COMPLIANCE_NORMAL) == 0) {
-    const std::string ext = fs::path(path).extension().string();
-    std::string can;
-    for (const std::string& c : writableVideoCodecs(ext)) can.append(can.empty() ? "" : ", ").append(c);
-    throw fileError(path, "a " + ext + " file cannot hold " + name + " (it can: " + can + ")");
-  }
   enc.reset(avcodec_alloc_context3(codec));
   const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(pix);
   if ((size.width % (1 << d->log2_chroma_w)) || (size.height % (1 << d->log2_chroma_h)))
@@ -225,11 +205,11 @@ void VideoWriter::Impl::openEncoder() {
 // Adds an output stream for every audio and subtitle stream of the source.
 void VideoWriter::Impl::openCopy() {
   copy.span = settings.copy;
-  copy.path = settings.copy.path;
-  if (copy.path.empty()) return;
+  const std::string& source = copy.span.path;
+  if (source.empty()) return;
   int err = 0;
-  copy.in = ffmpeg::openInput(copy.path, err);
-  if (!copy.in) throw fileError(copy.path, "cannot open to copy its audio: " + ffmpeg::errorText(err));
+  copy.in = ffmpeg::openInput(source, err);
+  if (!copy.in) throw fileError(source, "cannot open to copy its audio: " + ffmpeg::errorText(err));
   copy.outIndex.assign(copy.in->nb_streams, -1);
   for (unsigned k = 0; k < copy.in->nb_streams; ++k) {
     const AVStream* s = copy.in->streams[k];
@@ -238,7 +218,7 @@ void VideoWriter::Impl::openCopy() {
     if (avformat_query_codec(oc->oformat, s->codecpar->codec_id, FF_COMPLIANCE_NORMAL) == 0)
       throw fileError(path, "the container cannot hold stream #" + std::to_string(k) + " (" +
                                 av_get_media_type_string(type) + ", " +
-                                avcodec_get_name(s->codecpar->codec_id) + ") of " + copy.path +
+                                avcodec_get_name(s->codecpar->codec_id) + ") of " + source +
                                 ": write .mkv, or leave the streams out (--no-audio)");
     AVStream* o = avformat_new_stream(oc.get(), nullptr);
     avcodec_parameters_copy(o->codecpar, s->codecpar);
@@ -273,7 +253,7 @@ void VideoWriter::Impl::writeCopied(int64_t untilVideoTime) {
         copy.done = true;
         break;
       }
-      if (err < 0) throw fileError(copy.path, "cannot read its audio: " + ffmpeg::errorText(err));
+      if (err < 0) throw fileError(copy.span.path, "cannot read its audio: " + ffmpeg::errorText(err));
       if (copy.outIndex[size_t(p->stream_index)] < 0) {
         av_packet_unref(p);
         continue;
@@ -346,7 +326,7 @@ VideoWriter::VideoWriter(const std::string& path, cv::Size size, const VideoWrit
                               target.extension().string() + "\"");
   m.oc.reset(raw);
   m.oc->flags |= AVFMT_FLAG_BITEXACT;  // no random ids or version strings: same input, same bytes
-  m.tmp = tempSibling(target);
+  m.tmp = temporaryPathFor(path);
   try {
     m.openEncoder();
     m.openCopy();

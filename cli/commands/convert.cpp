@@ -192,8 +192,8 @@ ReprojectSettings reprojectSettings(const ConvertOptions& o) {
   return settings;
 }
 
-// The frames of the run before --chunk: --frames, or without it a video's frames as its
-// container lists them (toEnd stays set: read on past an estimate that was short).
+// The frames of the run before --chunk: --frames, or without it every frame of a video (the
+// reader counts them exactly; toEnd stays set, so an open-ended run reads to the end).
 std::vector<int> plannedFrames(const FramePlan& plan, const FrameInput& input) {
   if (!plan.toEnd) return plan.frames;
   std::vector<int> frames(static_cast<size_t>(std::max(input.videoFrameCount(), 0)));

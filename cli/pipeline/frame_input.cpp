@@ -14,7 +14,6 @@ FrameInput::FrameInput(const StereoOptions& opts, const FramePlan& plan) : opts_
 }
 
 int FrameInput::videoFrameCount() const { return video_ ? video_->frameCount() : 0; }
-double FrameInput::videoFps() const { return video_ ? video_->fps() : 0; }
 
 bool FrameInput::read(int frame, ConvertedFrame& f) {
   const auto start = std::chrono::steady_clock::now();
@@ -26,21 +25,16 @@ bool FrameInput::read(int frame, ConvertedFrame& f) {
     f.input = readFrame(src);
   } else {
     f.colorFile = opts_.colorPath;
-    if (frame != next_) {  // the reader seeks only when a key frame lies between
-      video_->seek(frame);
-      next_ = frame;
+    // The reader lands on the frame exactly: it decodes on from where it is, or seeks to the
+    // key frame before when one lies between (or the frame is behind).
+    if (frame != next_) video_->seek(frame);
+    int index = frame;
+    if (!video_->read(f.input, index)) {
+      if (plan_.toEnd) return false;
+      throw IoError("frame " + std::to_string(frame) + ": " + opts_.colorPath +
+                    ": the video ends after " + std::to_string(video_->frameCount()) + " frames");
     }
-    for (;;) {
-      int index = next_;
-      if (!video_->read(f.input, index)) {
-        if (plan_.toEnd) return false;
-        throw IoError("frame " + std::to_string(frame) + ": " + opts_.colorPath +
-                      ": the video ends after " + std::to_string(next_) + " frames");
-      }
-      next_ = index + 1;
-      if (index >= frame) break;  // frames before `frame` are decoded and dropped
-    }
-    if (f.input.colorChannels.empty()) f.input.colorChannels = {"R", "G", "B"};
+    next_ = frame + 1;
     f.videoTime = video_->frameTime(frame);
   }
   f.times.readMs =

@@ -19,15 +19,13 @@ class FrameInput {
 
   // Reads frame `frame` into f.input (reusing what the reader can), sets f.frame,
   // f.sequence, f.colorFile, f.videoTime (video) and f.times.readMs. A video is decoded
-  // forward: a frame ahead is reached by decoding and dropping the ones between (a seek to a
-  // key frame when one lies between, or behind).
+  // forward; a frame elsewhere is reached by the reader's exact seek.
   // Returns false when a video ends before `frame` and the plan is open-ended (toEnd); past
   // the end of a video otherwise, and any bad file, throws IoError naming file and frame.
   bool read(int frame, ConvertedFrame& f);
 
-  // The video's exact frame count and average rate; 0 for images.
+  // The video's exact frame count; 0 for images.
   int videoFrameCount() const;
-  double videoFps() const;
   const VideoReader* video() const { return video_.get(); }  // null for images
 
  private:

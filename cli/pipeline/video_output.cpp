@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 
 #include "cli/pipeline/preview.h"
 
@@ -99,11 +98,7 @@ VideoOutput::VideoOutput(std::string path, VideoWriteSettings settings)
 
 void VideoOutput::write(ConvertedFrame& f) {
   const auto start = Clock::now();
-  if (!writer_) {
-    if (auto parent = std::filesystem::path(path_).parent_path(); !parent.empty())
-      std::filesystem::create_directories(parent);
-    writer_ = std::make_unique<VideoWriter>(path_, f.display.size(), settings_);
-  }
+  if (!writer_) writer_ = std::make_unique<VideoWriter>(path_, f.display.size(), settings_);
   writer_->write(f.display, f.frame, retimed_ ? std::nullopt : f.videoTime);
   f.times.writeMs = msSince(start);
 }

@@ -110,7 +110,9 @@ TEST(SweepSettings, StereoAtListsEveryCutAsFinishedEyesWithDisplayTheirDefault) 
     EXPECT_EQ(cli::measuredOf(s[i]) == cli::Measured::FinishedEyes, finished) << labels[i];
     // One default per block: "default" for the conversions, display for the finished eyes.
     EXPECT_EQ(cli::isBlockDefault(s[i]), i == 0 || labels[i] == "stereo_at=display") << labels[i];
-    if (finished) EXPECT_EQ(s[i].stereoAt, allPostCuts()[i - 3]) << labels[i];
+    if (finished) {
+      EXPECT_EQ(s[i].stereoAt, allPostCuts()[i - 3]) << labels[i];
+    }
   }
   // The cut is not a render setting: every cut shares the default's render.
   EXPECT_TRUE(cli::sameRender(s[0], s[3]));
