@@ -1,6 +1,8 @@
 #include "cli/pipeline/huge_page_allocator.h"
 
 #include <cstdlib>
+#include <deque>
+#include <mutex>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -12,8 +14,77 @@ namespace {
 constexpr size_t kHugePage = size_t(2) << 20;
 constexpr size_t kLargeBytes = size_t(4) << 20;  // from here on, buffers are frame-sized
 
+size_t roundedLarge(size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
+
+// Freed large buffers by rounded size, oldest first; bounded by kKeptBytesBound (the oldest
+// go back to the system first).
+class KeptBuffers {
+ public:
+  void* take(size_t rounded) {
+    std::lock_guard lock(mutex_);
+    for (auto it = kept_.begin(); it != kept_.end(); ++it)
+      if (it->bytes == rounded) {
+        void* p = it->data;
+        keptBytes_ -= rounded;
+        kept_.erase(it);
+        ++reused_;
+        return p;
+      }
+    ++fresh_;
+    return nullptr;
+  }
+
+  void give(void* p, size_t rounded) {
+    std::lock_guard lock(mutex_);
+    kept_.push_back({p, rounded});
+    keptBytes_ += rounded;
+    while (keptBytes_ > kKeptBytesBound) {
+      std::free(kept_.front().data);
+      keptBytes_ -= kept_.front().bytes;
+      kept_.pop_front();
+    }
+  }
+
+  void releaseAll() {
+    std::lock_guard lock(mutex_);
+    for (const Buffer& b : kept_) std::free(b.data);
+    kept_.clear();
+    keptBytes_ = 0;
+  }
+
+  LargeBufferCounts counts() {
+    std::lock_guard lock(mutex_);
+    return {fresh_, reused_, keptBytes_};
+  }
+
+ private:
+  struct Buffer {
+    void* data;
+    size_t bytes;
+  };
+  std::mutex mutex_;
+  std::deque<Buffer> kept_;
+  size_t keptBytes_ = 0, fresh_ = 0, reused_ = 0;
+};
+
+KeptBuffers& keptBuffers() {
+  static KeptBuffers* kept = new KeptBuffers;  // never destroyed: Mats may outlive main
+  return *kept;
+}
+
+uchar* allocateLarge(size_t bytes) {
+  const size_t rounded = roundedLarge(bytes);
+  if (void* p = keptBuffers().take(rounded)) return static_cast<uchar*>(p);
+  void* p = std::aligned_alloc(kHugePage, rounded);
+  if (!p) CV_Error(cv::Error::StsNoMem, "out of memory for a frame buffer");
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without huge pages all still works
+#endif
+  return static_cast<uchar*>(p);
+}
+
 // As OpenCV's StdMatAllocator (modules/core/src/matrix.cpp), with large buffers aligned to
-// a huge page and advised to use huge pages. The size decides which free() applies.
+// a huge page, advised to use huge pages and recycled. The size decides which free() applies.
 class HugePageAllocator : public cv::MatAllocator {
  public:
   cv::UMatData* allocate(int dims, const int* sizes, int type, void* data0, size_t* step,
@@ -48,23 +119,12 @@ class HugePageAllocator : public cv::MatAllocator {
     CV_Assert(u->urefcount == 0 && u->refcount == 0);
     if (!(u->flags & cv::UMatData::USER_ALLOCATED)) {
       if (u->size >= kLargeBytes)
-        std::free(u->origdata);
+        keptBuffers().give(u->origdata, roundedLarge(u->size));
       else
         cv::fastFree(u->origdata);
       u->origdata = nullptr;
     }
     delete u;
-  }
-
- private:
-  static uchar* allocateLarge(size_t bytes) {
-    const size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-    void* p = std::aligned_alloc(kHugePage, rounded);
-    if (!p) CV_Error(cv::Error::StsNoMem, "out of memory for a frame buffer");
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without huge pages all still works
-#endif
-    return static_cast<uchar*>(p);
   }
 };
 
@@ -74,5 +134,9 @@ cv::MatAllocator* hugePageAllocator() {
   static HugePageAllocator allocator;
   return &allocator;
 }
+
+LargeBufferCounts largeBufferCounts() { return keptBuffers().counts(); }
+
+void releaseKeptBuffers() { keptBuffers().releaseAll(); }
 
 }  // namespace s3d::cli
