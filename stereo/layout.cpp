@@ -12,6 +12,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "stereo/squeeze.h"
+
 namespace s3d {
 namespace {
 
@@ -44,16 +46,7 @@ void forRows(int rows, const RowFn& fn) {
 
 // dst (ceil(W/2) columns) = mean of column pairs of eye; an odd last column is copied.
 void squeezeColumnsInto(const cv::Mat& eye, cv::Mat dst) {
-  const int ch = eye.channels(), pairs = eye.cols / 2;
-  forRows(eye.rows, [&](int y) {
-    const float* in = eye.ptr<float>(y);
-    float* out = dst.ptr<float>(y);
-    for (int j = 0; j < pairs; ++j)
-      for (int c = 0; c < ch; ++c)
-        out[j * ch + c] = (in[2 * j * ch + c] + in[(2 * j + 1) * ch + c]) * 0.5f;
-    if (eye.cols % 2)
-      for (int c = 0; c < ch; ++c) out[pairs * ch + c] = in[(eye.cols - 1) * ch + c];
-  });
+  forRows(eye.rows, [&](int y) { squeezeColumnPairs(eye.ptr<float>(y), dst.ptr<float>(y), eye.cols, eye.channels()); });
 }
 
 // dst (ceil(H/2) rows) = mean of row pairs of eye; an odd last row is copied.
@@ -62,12 +55,10 @@ void squeezeRowsInto(const cv::Mat& eye, cv::Mat dst) {
   forRows(dst.rows, [&](int j) {
     const float* a = eye.ptr<float>(2 * j);
     float* out = dst.ptr<float>(j);
-    if (2 * j + 1 == eye.rows) {
+    if (2 * j + 1 == eye.rows)
       std::copy(a, a + n, out);
-      return;
-    }
-    const float* b = eye.ptr<float>(2 * j + 1);
-    for (int i = 0; i < n; ++i) out[i] = (a[i] + b[i]) * 0.5f;
+    else
+      averageRows(a, eye.ptr<float>(2 * j + 1), out, n);
   });
 }
 
@@ -107,7 +98,7 @@ cv::Mat sideBySide(const cv::Mat& left, const cv::Mat& right, bool half, cv::Mat
     cv::hconcat(left, right, out);
     return out;
   }
-  const int w = (left.cols + 1) / 2;
+  const int w = squeezedWidth(left.cols);
   out.create(left.rows, 2 * w, left.type());
   squeezeColumnsInto(left, out.colRange(0, w));
   squeezeColumnsInto(right, out.colRange(w, 2 * w));
@@ -120,7 +111,7 @@ cv::Mat topBottom(const cv::Mat& left, const cv::Mat& right, bool half, cv::Mat 
     cv::vconcat(left, right, out);
     return out;
   }
-  const int h = (left.rows + 1) / 2;
+  const int h = squeezedWidth(left.rows);
   out.create(2 * h, left.cols, left.type());
   squeezeRowsInto(left, out.rowRange(0, h));
   squeezeRowsInto(right, out.rowRange(h, 2 * h));

@@ -18,6 +18,7 @@
 #include "stereo/hole_fill.h"
 #include "stereo/item_buffer.h"
 #include "stereo/raster.h"
+#include "stereo/squeeze.h"
 
 namespace s3d {
 namespace {
@@ -30,6 +31,7 @@ struct Scratch {
   std::vector<uint8_t> flags;
   ItemBuffer items;
   RasterRow raster;
+  std::vector<float> fullRow;  // squeezeColumns: one eye row at the output width
 };
 
 struct LocalStats {
@@ -105,10 +107,11 @@ void percentiles(ReprojectStats& st, const cv::Mat& dPlane, const cv::Mat& flagP
 
 // Sizes every eye's planes (reused when they fit: a sequence allocates once); without
 // diagnostics their planes are released, so that no stale ones from an earlier frame remain.
-void allocateOutputs(std::vector<EyeResult>& out, size_t nEyes, int h, int outWidth, int ch, bool diag) {
+void allocateOutputs(std::vector<EyeResult>& out, size_t nEyes, int h, int outWidth, int ch, bool diag,
+                     bool squeeze) {
   out.resize(nEyes);
   for (auto& e : out) {
-    e.color.create(h, outWidth, CV_32FC(ch));
+    e.color.create(h, squeeze ? squeezedWidth(outWidth) : outWidth, CV_32FC(ch));
     e.depth.create(h, outWidth, CV_32FC1);
     if (diag) {
       e.pixelClass.create(h, outWidth, CV_8UC1);
@@ -132,7 +135,7 @@ struct RowContext {
   const ReprojectSettings& settings;
   std::vector<EyeResult>& out;
   int srcW, h, ch, outWidth, margin;
-  bool diag, wantStats, stream;
+  bool diag, wantStats, stream, squeeze;
   cv::Mat dPlane, flagPlane;  // source parallax and flags, for percentiles (stats only)
 };
 
@@ -157,14 +160,25 @@ const float* decodeRow(RowContext& f, Scratch& s, LocalStats& ls, int y) {
   return depthRow;
 }
 
+// Where an eye row's color is sampled: the output row, or (squeezeColumns) the task's
+// full-width row, squeezed into the output by squeezeRow while it is in cache.
+float* colorRow(const RowContext& f, Scratch& s, EyeResult& r, int y) {
+  return f.squeeze ? s.fullRow.data() : r.color.ptr<float>(y);
+}
+
+void squeezeRow(const RowContext& f, const Scratch& s, EyeResult& r, int y) {
+  if (f.squeeze) squeezeColumnPairs(s.fullRow.data(), r.color.ptr<float>(y), f.outWidth, f.ch);
+}
+
 // Raster of the source's own view (k = 0): nothing moves, nothing to fill.
 void ownViewRow(const RowContext& f, Scratch& s, LocalStats& ls, StageClock& clock, EyeResult& r,
                 int y, const float* depthRow) {
   rasterIdentity(s.raster, f.outWidth, f.margin, f.diag || f.wantStats);
   computeTaps(s.raster, f.srcW, f.ch);
   clock.lap(ls, kRaster);
-  sampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), f.color.ptr<float>(y), depthRow, f.ch,
-            f.srcW, s.raster, f.settings.filter, f.settings.nearestChannels, f.stream);
+  sampleRow(colorRow(f, s, r, y), r.depth.ptr<float>(y), f.color.ptr<float>(y), depthRow, f.ch,
+            f.srcW, s.raster, f.settings.filter, f.settings.nearestChannels, f.stream && !f.squeeze);
+  squeezeRow(f, s, r, y);
 }
 
 // A moving eye's row: scatter, fill, then positions, taps and sampling in one pass (its time
@@ -177,9 +191,10 @@ void movingEyeRow(const RowContext& f, Scratch& s, LocalStats& ls, StageClock& c
   clock.lap(ls, kScatter);
   resolveScatteredHoles(s.items, f.settings.fill);  // the scatter wrote the links
   clock.lap(ls, kFill);
-  rasterSampleRow(r.color.ptr<float>(y), r.depth.ptr<float>(y), s.raster, s.items,
+  rasterSampleRow(colorRow(f, s, r, y), r.depth.ptr<float>(y), s.raster, s.items,
                   f.color.ptr<float>(y), depthRow, f.ch, f.srcW, f.margin, f.settings.filter,
-                  f.settings.nearestChannels, f.diag || f.wantStats, f.stream);
+                  f.settings.nearestChannels, f.diag || f.wantStats, f.stream && !f.squeeze);
+  squeezeRow(f, s, r, y);
 }
 
 // Diagnostics of one eye's row: classes, and per pixel the full parallax d of the surface
@@ -201,6 +216,7 @@ void reprojectBand(RowContext& f, Scratch& s, LocalStats& ls, const tbb::blocked
   s.key.resize(size_t(f.srcW));
   s.depthOut.resize(size_t(f.srcW));
   s.flags.resize(size_t(f.srcW));
+  if (f.squeeze) s.fullRow.resize(size_t(f.outWidth) * size_t(f.ch));
   for (int y = rows.begin(); y != rows.end(); ++y) {
     StageClock clock(f.wantStats);
     const float* depthRow = decodeRow(f, s, ls, y);
@@ -255,11 +271,12 @@ void reproject(std::vector<EyeResult>& out, const cv::Mat& color, const cv::Mat&
   const auto start = std::chrono::steady_clock::now();
   const int srcW = color.cols, h = color.rows, ch = color.channels();
   const size_t nEyes = eyes.size();
-  allocateOutputs(out, nEyes, h, outWidth, ch, settings.diagnostics);
+  allocateOutputs(out, nEyes, h, outWidth, ch, settings.diagnostics, settings.squeezeColumns);
   const bool stream = streamOutputs(settings.stores, nEyes * out[0].color.total() *
                                                         (out[0].color.elemSize() + sizeof(float)));
   RowContext f{color, depth, enc, rig, eyes, settings, out, srcW, h, ch, outWidth,
-               (srcW - outWidth) / 2, settings.diagnostics, stats != nullptr, stream, {}, {}};
+               (srcW - outWidth) / 2, settings.diagnostics, stats != nullptr, stream,
+               settings.squeezeColumns, {}, {}};
   if (f.wantStats) {
     f.dPlane.create(h, srcW, CV_32FC1);
     f.flagPlane.create(h, srcW, CV_8UC1);

@@ -45,10 +45,17 @@ struct ReprojectSettings {
   // `filter` is: integer AOVs such as an object id, which a filter would blend at an edge into
   // an id that no object has. Empty pixels get 0 in them too.
   std::vector<int> nearestChannels;
+  // The eyes' color at half width, each row squeezed as it is made: column j the mean of
+  // columns 2j and 2j+1, an odd last one copied (squeeze.h: what sideBySide's half packing
+  // computes from full eyes, bit for bit). A half side-by-side frame then never stores its
+  // full-width eyes: reproject into the frame's halves. Depth and diagnostics stay at the
+  // output width.
+  bool squeezeColumns = false;
 };
 
 struct EyeResult {
-  cv::Mat color;  // CV_32FC(n): the source's channels, output width x source height
+  cv::Mat color;  // CV_32FC(n): the source's channels, output width (squeezeColumns: its
+                  // squeezedWidth) x source height
   cv::Mat depth;  // CV_32F: planar z for metric kinds (+inf at infinity), parallax px for disparity
   // Diagnostics, only with settings.diagnostics:
   cv::Mat pixelClass;  // CV_8U PixelClass of every output pixel

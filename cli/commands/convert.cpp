@@ -290,7 +290,7 @@ PipelineStages convertStages(const ConvertOptions& o, const ReprojectSettings& s
     return true;
   };
   stages.convert = [&o, &settings, layout, &overlay, &video, videoOut = video.has_value()](ConvertedFrame& f) {
-    reprojectFrame(f, o.stereo, settings);
+    reprojectFrame(f, o.stereo, settings, layout == Layout::SbsHalf && f.overlay.empty());
     compositeOverlayOnEyes(f, overlay, o.stereo.flat);  // on the eyes, before any packing
     packLayout(f, layout);
     if (videoOut) prepareVideoPicture(f, layout, video->wide());

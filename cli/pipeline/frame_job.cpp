@@ -10,6 +10,7 @@
 #include "io/stereo_exr.h"
 #include "stereo/diagnostics.h"
 #include "stereo/layout.h"
+#include "stereo/squeeze.h"
 
 namespace s3d::cli {
 namespace {
@@ -99,7 +100,22 @@ void checkOutputPattern(const std::string& pattern, bool sequence) {
                       "' must not hold a frame field (# or %04d)");
 }
 
-void reprojectFrame(ConvertedFrame& f, const StereoOptions& opts, const ReprojectSettings& settings) {
+namespace {
+
+// Aims the two eyes' color at the halves of f.packed, for a reprojection that squeezes
+// (sbs-half): the planes fit, so the reprojector writes into them.
+void aimEyesAtPackedHalves(ConvertedFrame& f) {
+  const int half = squeezedWidth(f.rig.outWidth);
+  f.packed.create(f.input.color.rows, 2 * half, CV_32FC(f.input.color.channels()));
+  f.eyes.resize(2);
+  f.eyes[0].color = f.packed.colRange(0, half);
+  f.eyes[1].color = f.packed.colRange(half, 2 * half);
+}
+
+}  // namespace
+
+void reprojectFrame(ConvertedFrame& f, const StereoOptions& opts, const ReprojectSettings& settings,
+                    bool packSbsHalf) {
   f.rig = resolveFrameRig(opts, f.input.color.cols, f.input.depthCodeMax, f.input.attributes,
                           f.colorFile, f.frame);
   if (f.autoConvergence && !f.autoConvergence->disparity)
@@ -117,6 +133,11 @@ void reprojectFrame(ConvertedFrame& f, const StereoOptions& opts, const Reprojec
     throw OptionError(where + ": a translucent layer needs metric depth (its translucent.Z), not disparity");
   const bool layered = layer.present() && opts.translucent != TranslucentHandling::Flat;
   ReprojectStats* stats = settings.stats ? &f.stats : nullptr;
+  f.packedByReproject = packSbsHalf && !layered && f.rig.eyes.size() == 2;
+  if (f.packedByReproject) {
+    aimEyesAtPackedHalves(f);
+    frameSettings.squeezeColumns = true;
+  }
   if (layered)
     reprojectLayered(f.eyes, f.layered, f.input.color, layer, f.input.depth, f.rig.encoding, f.rig.rig, f.rig.eyes,
                      f.rig.outWidth, frameSettings, stats);
@@ -138,7 +159,7 @@ void reprojectFrame(ConvertedFrame& f, const StereoOptions& opts, const Reprojec
 }
 
 void packLayout(ConvertedFrame& f, Layout layout) {
-  if (layout == Layout::Separate || layout == Layout::StereoExr) return;
+  if (layout == Layout::Separate || layout == Layout::StereoExr || f.packedByReproject) return;
   const auto start = Clock::now();
   const cv::Mat& left = f.eyes.at(0).color;
   const cv::Mat& right = f.eyes.at(1).color;

@@ -65,6 +65,7 @@ struct ConvertedFrame {
   FrameTimes times;
   // Output staging, reused from frame to frame when a pipeline recycles the ConvertedFrame:
   cv::Mat packed;   // both eyes in a one-file layout (packLayout)
+  bool packedByReproject = false;  // reprojectFrame squeezed the eyes into f.packed's halves
   cv::Mat display;  // CV_8UC3 (CV_16UC3 for a deeper video) display picture for a video output
 };
 
@@ -72,11 +73,16 @@ struct ConvertedFrame {
 // reusing f.eyes' planes when they have the right size, and records f.times.convertMs.
 // A metric f.autoConvergence replaces the rig's convergence.
 // Throws OptionError (rig) naming the file and frame.
-void reprojectFrame(ConvertedFrame& f, const StereoOptions& opts, const ReprojectSettings& settings);
+// packSbsHalf (for layout sbs-half when nothing is composited over the eyes afterwards):
+// each eye row is squeezed into its half of f.packed as it is made, the same values as
+// packLayout's (f.eyes' color then holds those halves; a translucent layer is packed the
+// usual way, by packLayout).
+void reprojectFrame(ConvertedFrame& f, const StereoOptions& opts, const ReprojectSettings& settings,
+                    bool packSbsHalf = false);
 
 // Packs both eyes into f.packed for the one-file layouts sbs, sbs-half, tb, tb-half and
-// anaglyph (linear RGB), reusing f.packed's buffer for sbs and tb; nothing for separate and
-// stereo-exr. Adds its time to f.times.convertMs.
+// anaglyph (linear RGB), reusing f.packed's buffer; nothing for separate and stereo-exr, or
+// when reprojectFrame packed them already. Adds its time to f.times.convertMs.
 void packLayout(ConvertedFrame& f, Layout layout);
 
 // Every file that writeLayout writes for `frame` (one per eye for separate, else one).

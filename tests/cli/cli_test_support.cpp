@@ -107,4 +107,13 @@ double psnr(const cv::Mat& a, const cv::Mat& b) {
   return 10 * std::log10(1 / std::max(mse, 1e-12));
 }
 
+cv::Mat firstChannels(const cv::Mat& m, int n) {
+  std::vector<cv::Mat> planes;
+  cv::split(m, planes);
+  planes.resize(size_t(n));
+  cv::Mat out;
+  cv::merge(planes, out);
+  return out;
+}
+
 }  // namespace s3d::test

@@ -54,6 +54,9 @@ struct TestFrame {
 TestFrame makeFrame(int width, int height, float z, float boxZ = 0);
 
 // Writes color + Z as a float EXR (with header attributes when given).
+// The first n channels of an image (e.g. an eye's RGBA without its depth Z).
+cv::Mat firstChannels(const cv::Mat& m, int n);
+
 void writeExrFrame(const fs::path& path, const TestFrame& f,
                    const std::vector<std::pair<std::string, std::string>>& attributes = {});
 

@@ -8,6 +8,7 @@
 
 #include "cli_test_support.h"
 #include "io/stereo_exr.h"
+#include "stereo/layout.h"
 
 namespace s3d::test {
 namespace {
@@ -92,6 +93,22 @@ TEST_F(Convert, PackedLayoutsHaveTheirSizes) {
     EXPECT_EQ(img.pixels.channels(), channels) << layout;
   }
   EXPECT_EQ(filesBelow(dir_ / "out").size(), cases.size());
+}
+
+// sbs-half squeezes each eye as it is made: the same floats as squeezing the separate eyes,
+// with an odd width and with overscan.
+TEST_F(Convert, HalfSideBySideIsTheSqueezedSeparateEyes) {
+  for (const auto& [width, overscan] : {std::pair{64, ""}, std::pair{71, " --overscan 4"}}) {
+    writeExrFrame(in_, makeFrame(width, 32, 10, 5));
+    convert(std::string("--pixel-type float") + overscan + " -o " + q(out("%V.exr")));
+    convert(std::string("--pixel-type float --layout sbs-half") + overscan + " -o " + q(out("half.exr")));
+    // The separate eyes carry their depth as a fifth channel, Z; the packed frame has none.
+    auto rgba = [&](const char* eye) { return firstChannels(readImage(out(eye).string(), 0).pixels, 4); };
+    const cv::Mat expected = sideBySide(rgba("left.exr"), rgba("right.exr"), true);
+    const cv::Mat packed = readImage(out("half.exr").string(), 0).pixels;
+    ASSERT_EQ(packed.size(), expected.size()) << width;
+    EXPECT_EQ(cv::norm(packed, expected, cv::NORM_INF), 0.0) << width;
+  }
 }
 
 TEST_F(Convert, DefaultLayoutFollowsTheOutputName) {

@@ -7,6 +7,7 @@
 
 #include "batch_test_support.h"
 #include "cli_test_support.h"
+#include "stereo/layout.h"
 #include "io/video.h"
 
 namespace s3d::test {
@@ -124,6 +125,14 @@ TEST_F(OverlayConvert, PackedLayoutsPackTheCompositedEyes) {
   cv::Mat pair;
   cv::hconcat(pixelsOf(out("hud.left.png")), pixelsOf(out("hud.right.png")), pair);
   EXPECT_EQ(cv::norm(pair, pixelsOf(out("sbs.png")), cv::NORM_INF), 0.0);
+  // sbs-half squeezes the composited eyes (not the plain ones, as it would if it packed while
+  // reprojecting).
+  convert(hud + " --pixel-type float -o " + q(out("hud.%V.exr")));
+  // Without the eye's depth, Z, which the packed frame drops.
+  auto rgba = [&](const char* eye) { return firstChannels(pixelsOf(out(eye)), 4); };
+  convert(hud + " --layout sbs-half --pixel-type float -o " + q(out("sbs-half.exr")));
+  EXPECT_EQ(cv::norm(sideBySide(rgba("hud.left.exr"), rgba("hud.right.exr"), true),
+                     pixelsOf(out("sbs-half.exr")), cv::NORM_INF), 0.0);
 
   convert("--layout anaglyph -o " + q(out("plain_anaglyph.png")));
   convert(hud + " --layout anaglyph -o " + q(out("anaglyph.png")));
