@@ -13,6 +13,7 @@
 #include <filesystem>
 
 #include "io/ffmpeg_handles.h"
+#include "io/ffmpeg_yuv.h"
 #include "io/io_error.h"
 #include "io/video.h"
 
@@ -297,11 +298,16 @@ void setConversionColor(SwsContext* sws, const AVFrame& f) {
 
 // The decoded picture as packed RGB24 or RGB48 (CV_8UC3 / CV_16UC3), in the stream's
 // scratch buffer (valid until its next call).
-const cv::Mat& toRgb(Stream& s, int bits) {
+void checkPictureSize(const Stream& s) {
   const AVFrame& f = *s.frame;
   if (f.width != s.size.width || f.height != s.size.height)
     throw ioError(s.path, s.next - 1, "picture is " + sizeText({f.width, f.height}) +
                                           ", the video " + sizeText(s.size));
+}
+
+const cv::Mat& toRgb(Stream& s, int bits) {
+  const AVFrame& f = *s.frame;
+  checkPictureSize(s);
   const AVPixelFormat src = AVPixelFormat(f.format);
   const AVPixelFormat dst = rgbFormat(bits);
   s.scale.reset(sws_getCachedContext(s.scale.release(), f.width, f.height, src, f.width, f.height,
@@ -320,6 +326,21 @@ const cv::Mat& toRgb(Stream& s, int bits) {
 
 void colorFromRgb(const cv::Mat& rgb, cv::Mat& out) {
   rgb.convertTo(out, CV_32F, rgb.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0);
+}
+
+// The colour picture as CV_32FC3 R'G'B' in [0, 1]: planar Y'CbCr in one pass from its
+// planes (yuv_conversion.h), any other format through swscale's RGB.
+void colorOf(Stream& s, int bits, cv::Mat& out) {
+  const AVFrame& f = *s.frame;
+  const AVPixelFormat format = AVPixelFormat(f.format);
+  const auto yuv = ffmpeg::yuvFormatOf(format, f.chroma_location);
+  const auto coding = ffmpeg::yuvCodingOf(f.colorspace, f.color_range, format, f.height);
+  if (!yuv || !coding) {
+    colorFromRgb(toRgb(s, bits), out);
+    return;
+  }
+  checkPictureSize(s);
+  yuvToRgb(ffmpeg::planesOf(f), s.size, *yuv, *coding, out);
 }
 
 // Scaled codes rounded to whole ones in [0, top] (a scale to 10 or 12 bits is not exact).
@@ -497,7 +518,7 @@ bool VideoReader::read(Frame& out, int& index) {
   if (m.separateDepth()) {
     if (!m.depth.decodeWanted())
       throw ioError(m.depth.path, index, "depth video ended before the color video");
-    colorFromRgb(toRgb(m.color, bits), out.color);
+    colorOf(m.color, bits, out.color);
     const AVFrame& d = *m.depth.frame;
     const AVPixelFormat depthFormat = AVPixelFormat(d.format);
     if (isGrey(depthFormat))

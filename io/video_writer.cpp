@@ -10,7 +10,10 @@
 #include <map>
 
 #include "io/atomic_file.h"
+#include <tbb/parallel_for.h>
+
 #include "io/ffmpeg_handles.h"
+#include "io/ffmpeg_yuv.h"
 #include "io/io_error.h"
 #include "io/video.h"
 #include "io/video_codecs.h"
@@ -33,7 +36,7 @@ cv::Mat integerRgb(const cv::Mat& image, bool wide) {
   const int n = image.channels();
   const float scale = wide ? 65535.0f : 255.0f;
   cv::Mat out(image.size(), wide ? CV_16UC3 : CV_8UC3);
-  for (int y = 0; y < image.rows; ++y) {
+  tbb::parallel_for(0, image.rows, [&](int y) {
     const float* in = image.ptr<float>(y);
     if (wide) {
       uint16_t* o = out.ptr<uint16_t>(y);
@@ -44,7 +47,7 @@ cv::Mat integerRgb(const cv::Mat& image, bool wide) {
       for (int x = 0; x < image.cols; ++x, in += n, o += 3)
         for (int c = 0; c < 3; ++c) o[c] = uint8_t(clamp01(in[c]) * scale + 0.5f);
     }
-  }
+  });
   return out;
 }
 
@@ -104,6 +107,9 @@ struct VideoWriter::Impl {
   int frames = 0;
   int lastFrame = 0;
   bool wide = false;   // the encoder takes more than 8 bits: feed 16-bit RGB
+  // Planar Y'CbCr that write() converts float pictures into itself (else swscale from RGB).
+  std::optional<YuvFormat> yuv;
+  YuvCoding coding;
   bool closed = false;
 
   void discard() {
@@ -115,6 +121,8 @@ struct VideoWriter::Impl {
 
   void openEncoder();
   void openCopy();
+  void fillFromRgb(const cv::Mat& image, int frameNumber);  // the frame from RGB through swscale
+  void send(std::optional<VideoFrameTime> time, int frameNumber);
   void writeCopied(int64_t untilVideoTime);
   void writePackets();
   void muxPacket(AVPacket* p);
@@ -151,6 +159,16 @@ void VideoWriter::Impl::openEncoder() {
     if (tags.range == AVCOL_RANGE_UNSPECIFIED)
       tags.range = std::string(av_get_pix_fmt_name(pix)).rfind("yuvj", 0) == 0 ? AVCOL_RANGE_JPEG
                                                                               : AVCOL_RANGE_MPEG;
+  }
+  if (!rgb) {
+    yuv = ffmpeg::yuvFormatOf(pix, AVCHROMA_LOC_UNSPECIFIED);
+    const auto matrix = ffmpeg::yuvCodingOf(AVColorSpace(tags.matrix), AVColorRange(tags.range), pix, size.height);
+    if (yuv && matrix) {
+      coding = *matrix;
+      c.chroma_sample_location = yuv->cositedX ? AVCHROMA_LOC_LEFT : AVCHROMA_LOC_CENTER;
+    } else {
+      yuv.reset();
+    }
   }
   c.color_primaries = AVColorPrimaries(tags.primaries);
   c.color_trc = AVColorTransferCharacteristic(tags.transfer);
@@ -353,6 +371,18 @@ void VideoWriter::write(const cv::Mat& image, int frameNumber, std::optional<Vid
     throw ioError(m.path, frameNumber, "image is " + sizeText(image.size()) + ", the video " +
                                            sizeText(m.size));
   m.lastFrame = frameNumber;
+  const bool floats = image.type() == CV_32FC3 || image.type() == CV_32FC4;
+  if (floats && m.yuv) {
+    if (av_frame_make_writable(m.frame.get()) < 0) throw ioError(m.path, frameNumber, "out of memory");
+    rgbToYuv(image, *m.yuv, m.coding, ffmpeg::planesOf(*m.frame));
+  } else {
+    m.fillFromRgb(image, frameNumber);
+  }
+  m.send(time, frameNumber);
+}
+
+void VideoWriter::Impl::fillFromRgb(const cv::Mat& image, int frameNumber) {
+  Impl& m = *this;
   cv::Mat rgb;
   const int want = m.wide ? CV_16UC3 : CV_8UC3;
   if (image.type() == CV_32FC3 || image.type() == CV_32FC4)
@@ -371,6 +401,10 @@ void VideoWriter::write(const cv::Mat& image, int frameNumber, std::optional<Vid
   const uint8_t* src[4] = {rgb.data, nullptr, nullptr, nullptr};
   const int srcStride[4] = {int(rgb.step[0]), 0, 0, 0};
   sws_scale(m.scale.get(), src, srcStride, 0, m.size.height, m.frame->data, m.frame->linesize);
+}
+
+void VideoWriter::Impl::send(std::optional<VideoFrameTime> time, int frameNumber) {
+  Impl& m = *this;
   const int64_t pts = time ? time->pts - m.offset : m.nextPts;
   const int64_t duration = time ? std::max<int64_t>(time->duration, 1) : 1;
   if (pts < m.nextPts && m.frames > 0)

@@ -81,12 +81,15 @@ VideoWriteSettings videoWriteSettings(const VideoOutputOptions& o, const VideoRe
 
 void prepareVideoPicture(ConvertedFrame& f, Layout layout, bool wide) {
   const auto start = Clock::now();
-  const int depth = wide ? CV_16U : CV_8U;
-  if (layout == Layout::Separate)
-    displayPreviewInto(f.eyes.at(0).color, f.input.transfer, depth, f.display);
-  else  // the anaglyph is linear RGB; the other layouts keep the eyes' transfer
-    displayPreviewInto(f.packed, layout == Layout::Anaglyph ? Transfer::Linear : f.input.transfer,
-                       depth, f.display);
+  const cv::Mat& picture = layout == Layout::Separate ? f.eyes.at(0).color : f.packed;
+  // The anaglyph is linear RGB; the other layouts keep the eyes' transfer.
+  const Transfer transfer = layout == Layout::Anaglyph ? Transfer::Linear : f.input.transfer;
+  if (transfer == Transfer::SRGB && (picture.channels() == 3 || picture.channels() == 4)) {
+    f.display = picture;  // display values already: the writer takes them as they are
+  } else {
+    if (f.display.data == picture.data) f.display = cv::Mat();  // never convert into the eyes
+    displayPreviewInto(picture, transfer, wide ? CV_16U : CV_8U, f.display);
+  }
   f.times.convertMs += msSince(start);
 }
 

@@ -36,8 +36,10 @@ VideoWriteSettings videoWriteSettings(const VideoOutputOptions& o, const VideoRe
                                       const std::string& inputPath, const std::vector<int>& frames,
                                       Layout layout, size_t eyeCount);
 
-// Fills f.display (CV_8UC3 RGB, or CV_16UC3 when `wide`) from f.packed (packLayout ran) or,
-// for one eye, the eye. Adds its time to f.times.convertMs.
+// Fills f.display from f.packed (packLayout ran) or, for one eye, the eye: sRGB-coded
+// floats with three or four channels are the picture itself (the writer clamps and converts
+// them to its pixel format in one pass); others become CV_8UC3 RGB, or CV_16UC3 when `wide`.
+// Adds its time to f.times.convertMs.
 void prepareVideoPicture(ConvertedFrame& f, Layout layout, bool wide);
 
 // Writes f.display pictures in order; the file is opened at the first frame (whose size every
