@@ -6,8 +6,6 @@
 
 namespace s3d {
 
-bool isIntegerType(PixelType t) { return t == PixelType::UInt8 || t == PixelType::UInt16; }
-
 std::vector<std::string> channelNamesOf(const ImageToWrite& image, const std::string& path,
                                         int frame) {
   const int n = image.pixels.channels();

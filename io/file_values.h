@@ -10,8 +10,6 @@
 
 namespace s3d {
 
-bool isIntegerType(PixelType t);
-
 // image.channels, or defaultChannelNames when empty. Throws IoError when the count differs.
 std::vector<std::string> channelNamesOf(const ImageToWrite& image, const std::string& path,
                                         int frame);

@@ -1,86 +1,57 @@
-// Reading images and frames (color + depth) through OpenImageIO. Every file is read as
-// float in one call; 8/16-bit values arrive normalized to [0,1] (OIIO's convention), and
-// depth from integer files is scaled back to its integer codes, because integer depth
-// (a disparity PNG, a 16-bit depth map) is a code whose meaning the depth kind defines.
+// Reading images and frames (color + depth) through the OpenImageIO module (io/oiio/). Every
+// file is read as float in one call; 8/16-bit values arrive normalized to [0,1] (OIIO's
+// convention), and depth from integer files is scaled back to its integer codes, because integer
+// depth (a disparity PNG, a 16-bit depth map) is a code whose meaning the depth kind defines.
 
 #include "io/image_io.h"
-
-#include <OpenImageIO/imageio.h>
 
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <memory>
 
 #include "io/channel_names.h"
 #include "io/data_window.h"
 #include "io/io_error.h"
+#include "io/oiio_module.h"
 
 namespace s3d {
 namespace {
 
 using Attributes = std::vector<std::pair<std::string, std::string>>;
 
-// The largest code of an integer pixel type; 1 for float types.
-double codeMaxOf(OIIO::TypeDesc format) {
-  switch (format.basetype) {
-    case OIIO::TypeDesc::UINT8:
-      return 255.0;
-    case OIIO::TypeDesc::INT8:
-      return 127.0;
-    case OIIO::TypeDesc::UINT16:
-      return 65535.0;
-    case OIIO::TypeDesc::INT16:
-      return 32767.0;
-    case OIIO::TypeDesc::UINT32:
-      return 4294967295.0;
-    case OIIO::TypeDesc::INT32:
-      return 2147483647.0;
-    default:
-      return 1.0;
-  }
-}
-
-// Header attributes named "s3d:*", numbers stringified.
-Attributes s3dAttributes(const OIIO::ImageSpec& spec) {
-  Attributes out;
-  for (const OIIO::ParamValue& p : spec.extra_attribs) {
-    const std::string name = p.name().string();
-    if (name.rfind("s3d:", 0) == 0) out.emplace_back(name, p.get_string(0));
-  }
-  return out;
-}
-
-cv::Mat readPixels(OIIO::ImageInput& in, const std::string& path, int frame) {
-  const OIIO::ImageSpec& spec = in.spec();
-  if (spec.depth > 1) throw ioError(path, frame, "volume images are not supported");
-  if (spec.nchannels < 1 || spec.nchannels > CV_CN_MAX)
+cv::Mat readPixels(const oiio::Module& module, oiio::Reader* reader, const oiio::StoredHeader& h,
+                   const std::string& path, int frame) {
+  if (h.depth > 1) throw ioError(path, frame, "volume images are not supported");
+  if (h.channels < 1 || h.channels > CV_CN_MAX)
     throw ioError(path, frame,
-                  std::to_string(spec.nchannels) + " channels (s3d reads 1 to " +
+                  std::to_string(h.channels) + " channels (s3d reads 1 to " +
                       std::to_string(CV_CN_MAX) + ")");
-  cv::Mat data(spec.height, spec.width, CV_32FC(spec.nchannels));
-  if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data))
-    throw ioError(path, frame, "cannot read pixels: " + in.geterror());
-  const bool hasDisplayWindow = spec.full_width > 0 && spec.full_height > 0;
+  cv::Mat data(h.height, h.width, CV_32FC(h.channels));
+  std::string problem;
+  if (!module.readPixels(reader, reinterpret_cast<float*>(data.data), &problem))
+    throw ioError(path, frame, problem);
+  const bool hasDisplayWindow = h.fullWidth > 0 && h.fullHeight > 0;
   if (!hasDisplayWindow) return data;
-  return placeInDisplayWindow(
-      data, cv::Rect(spec.x, spec.y, spec.width, spec.height),
-      cv::Rect(spec.full_x, spec.full_y, spec.full_width, spec.full_height));
+  return placeInDisplayWindow(data, cv::Rect(h.x, h.y, h.width, h.height),
+                              cv::Rect(h.fullX, h.fullY, h.fullWidth, h.fullHeight));
 }
 
 Image readImageAndAttributes(const std::string& path, int frame, Attributes* attributes) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw ioError(path, frame, "file not found");
-  OIIO::ImageSpec config;  // values as stored: no premultiplying of PNG/TIFF color by alpha
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path, &config);
-  if (!in) throw ioError(path, frame, "cannot open: " + OIIO::geterror());
+  const oiio::Module& module = oiioModuleFor(path, frame);
+  oiio::StoredHeader header;
+  std::string problem;
+  const std::unique_ptr<oiio::Reader, void (*)(oiio::Reader*)> reader(
+      module.open(path.c_str(), &header, &problem), module.close);
+  if (!reader) throw ioError(path, frame, problem);
   Image image;
-  image.pixels = readPixels(*in, path, frame);
-  image.channels = in->spec().channelnames;
-  image.codeMax = codeMaxOf(in->spec().format);
+  image.pixels = readPixels(module, reader.get(), header, path, frame);
+  image.channels = header.channelNames;
+  image.codeMax = header.codeMax;
   image.transfer = image.codeMax == 1.0 ? Transfer::Linear : Transfer::SRGB;
-  if (attributes) *attributes = s3dAttributes(in->spec());
-  in->close();
+  if (attributes) *attributes = header.attributes;
   return image;
 }
 

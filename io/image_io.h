@@ -1,5 +1,6 @@
 #pragma once
-// Reading frames (color + depth) and writing images through OpenImageIO.
+// Reading frames (color + depth) and writing images through OpenImageIO, which is loaded on
+// the first read or write (io/oiio_module.h), so that a run without image files never maps it.
 // Images are cv::Mat CV_32FC(n), channels in file order (R, G, B, A, ...; EXR stores names
 // sorted, and OIIO hands them back R, G, B, A first, then the others).
 // Alpha is read and written as the file stores it: io/ never multiplies or divides color by
@@ -14,6 +15,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "io/pixel_type.h"
+
 namespace s3d {
 
 // Bad input or a failed write: the message names the file, the frame and the problem.
@@ -23,8 +26,6 @@ struct IoError : std::runtime_error {
 
 // How stored values relate to light: float files are linear; 8/16-bit files are sRGB.
 enum class Transfer { Linear, SRGB };
-
-enum class PixelType { Half, Float, UInt8, UInt16 };
 
 struct FrameSource {
   std::string colorPath;     // image with the color channels

@@ -1,8 +1,6 @@
-// Writing images through OpenImageIO. The file's convention decides the transfer: float and
-// half files hold linear light, 8/16-bit files hold sRGB codes. Values are converted to it,
-// clamped to what the pixel type holds, and quantized by OIIO (which rounds).
-
-#include <OpenImageIO/imageio.h>
+// Writing images through the OpenImageIO module (io/oiio/). The file's convention decides the
+// transfer: float and half files hold linear light, 8/16-bit files hold sRGB codes. Values are
+// converted to it, clamped to what the pixel type holds, and quantized by OIIO (which rounds).
 
 #include <algorithm>
 #include <cctype>
@@ -12,6 +10,7 @@
 #include "io/file_values.h"
 #include "io/image_io.h"
 #include "io/io_error.h"
+#include "io/oiio_module.h"
 
 namespace s3d {
 namespace {
@@ -36,20 +35,6 @@ std::string unknownExtension(const std::string& path) {
          "\" (use .exr, .png, .tif, .tiff, .jpg)";
 }
 
-OIIO::TypeDesc typeDescOf(PixelType t) {
-  switch (t) {
-    case PixelType::Half:
-      return OIIO::TypeDesc::HALF;
-    case PixelType::Float:
-      return OIIO::TypeDesc::FLOAT;
-    case PixelType::UInt8:
-      return OIIO::TypeDesc::UINT8;
-    case PixelType::UInt16:
-      return OIIO::TypeDesc::UINT16;
-  }
-  return OIIO::TypeDesc::UNKNOWN;
-}
-
 // values with the float planes appended as further channels.
 cv::Mat withPlanes(const cv::Mat& values, const std::vector<cv::Mat>& planes, const std::string& path,
                    int frame) {
@@ -69,33 +54,12 @@ cv::Mat withPlanes(const cv::Mat& values, const std::vector<cv::Mat>& planes, co
   return out;
 }
 
-// The last `floatChannels` channels are float whatever t is; the first of them is Z when zIndex >= 0.
-OIIO::ImageSpec makeSpec(const cv::Mat& data, const std::vector<std::string>& names, PixelType t,
-                         int floatChannels, int zIndex) {
-  OIIO::ImageSpec spec(data.cols, data.rows, data.channels(), typeDescOf(t));
-  spec.channelnames = names;
-  spec.alpha_channel = -1;
-  for (size_t c = 0; c < names.size(); ++c)
-    if (names[c] == "A") spec.alpha_channel = int(c);
-  if (floatChannels > 0) {
-    spec.channelformats.assign(names.size(), typeDescOf(t));
-    for (size_t c = names.size() - size_t(floatChannels); c < names.size(); ++c)
-      spec.channelformats[c] = OIIO::TypeDesc::FLOAT;
-    spec.z_channel = zIndex;
-  }
-  spec.attribute("oiio:ColorSpace", isIntegerType(t) ? "sRGB" : "Linear");
-  // Color is written as given, never divided by alpha (see the alpha note in image_io.h).
-  if (isIntegerType(t)) spec.attribute("oiio:UnassociatedAlpha", 1);
-  return spec;
-}
-
-void writeWithOiio(const std::string& tmpPath, const OIIO::ImageSpec& spec, const cv::Mat& data,
-                   const std::string& path, int frame) {
-  auto out = OIIO::ImageOutput::create(tmpPath);
-  if (!out) throw ioError(path, frame, "cannot write this format: " + OIIO::geterror());
-  if (!out->open(tmpPath, spec)) throw ioError(path, frame, "cannot write: " + out->geterror());
-  if (!out->write_image(OIIO::TypeDesc::FLOAT, data.data) || !out->close())
-    throw ioError(path, frame, "cannot write: " + out->geterror());
+void writeWithModule(const oiio::Module& module, const std::string& tmpPath,
+                     const oiio::StoredImage& stored, const cv::Mat& data, const std::string& path,
+                     int frame) {
+  std::string problem;
+  if (!module.write(tmpPath.c_str(), stored, reinterpret_cast<const float*>(data.data), &problem))
+    throw ioError(path, frame, problem);
 }
 
 }  // namespace
@@ -143,12 +107,20 @@ void writeImage(const std::string& path, const ImageToWrite& image, int frame,
     }
     if (!planes.empty()) data = withPlanes(data, planes, path, frame);
   }
-  OIIO::ImageSpec spec = makeSpec(data, names, t, int(planes.size()), zIndex);
-  if (lowerExtension(path) == ".exr") spec.attribute("compression", exrCompressionName(image.compression));
-  for (const auto& [name, value] : image.attributes) spec.attribute(name, value);
+  oiio::StoredImage stored;
+  stored.width = data.cols;
+  stored.height = data.rows;
+  stored.channelNames = names;
+  stored.type = t;
+  stored.floatChannels = int(planes.size());
+  stored.zIndex = zIndex;
+  if (lowerExtension(path) == ".exr") stored.compression = exrCompressionName(image.compression);
+  stored.attributes = image.attributes;
+  const oiio::Module& module = oiioModuleFor(path, frame);  // before any folder is created
   try {
-    writeAtomically(path,
-                    [&](const std::string& tmp) { writeWithOiio(tmp, spec, data, path, frame); });
+    writeAtomically(path, [&](const std::string& tmp) {
+      writeWithModule(module, tmp, stored, data, path, frame);
+    });
   } catch (const IoError&) {
     throw;
   } catch (const std::exception& e) {  // folders that cannot be created, a failed rename

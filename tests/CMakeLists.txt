@@ -19,7 +19,16 @@ function(s3d_test_exe name folder)
 endfunction()
 
 s3d_test_exe(s3d_stereo_tests stereo s3d_stereo)
-s3d_test_exe(s3d_io_tests io s3d_io)
+# The io and cli tests make and inspect fixtures with OpenImageIO themselves; s3d_io does not
+# link it (it loads io/'s OpenImageIO module on demand).
+s3d_test_exe(s3d_io_tests io s3d_io OpenImageIO::OpenImageIO)
+# A module with the OpenImageIO module's entry point but another version, for the loader's test.
+add_library(s3d_oiio_stale_test_module MODULE io/stale_module/stale_module.cpp)
+target_include_directories(s3d_oiio_stale_test_module PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(s3d_io_tests PRIVATE
+  S3D_OIIO_MODULE="$<TARGET_FILE:s3d_oiio>"
+  S3D_STALE_MODULE="$<TARGET_FILE:s3d_oiio_stale_test_module>")
+add_dependencies(s3d_io_tests s3d_oiio_stale_test_module)
 if(TARGET s3d_render)
   s3d_test_exe(s3d_render_tests render s3d_render)
 endif()
@@ -28,7 +37,8 @@ if(TARGET s3d_render)
   s3d_test_exe(s3d_stability_tests stability s3d_stereo s3d_render)
 endif()
 if(TARGET s3d_cli)
-  s3d_test_exe(s3d_cli_tests cli s3d_cli)
+  s3d_test_exe(s3d_cli_tests cli s3d_cli OpenImageIO::OpenImageIO)
+  target_compile_definitions(s3d_cli_tests PRIVATE S3D_OIIO_MODULE="$<TARGET_FILE:s3d_oiio>")
 endif()
 if(TARGET s3d_cli_tests)
   add_dependencies(s3d_cli_tests s3d)

@@ -38,20 +38,32 @@ struct LogCleanup {
   }
 };
 
-RunResult runS3d(const std::string& args) { return runS3dIn("", args); }
+namespace {
 
-RunResult runS3dIn(const fs::path& cwd, const std::string& args) {
+// Runs S3D_BINARY with `assignments` in its environment from the folder `cwd` (empty: this one).
+RunResult runS3dWith(const fs::path& cwd, const std::string& assignments, const std::string& args) {
   static LogCleanup cleanup;
   fs::create_directories(logRoot());
   const fs::path out = logRoot() / "stdout.txt", err = logRoot() / "stderr.txt";
   const std::string cd = cwd.empty() ? "" : "cd " + q(cwd) + " && ";
-  const std::string cmd = cd + q(S3D_BINARY) + " " + args + " >" + q(out) + " 2>" + q(err);
+  const std::string env = assignments.empty() ? "" : "env " + assignments + " ";
+  const std::string cmd = cd + env + q(S3D_BINARY) + " " + args + " >" + q(out) + " 2>" + q(err);
   const int status = std::system(cmd.c_str());
   RunResult r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
+}
+
+}  // namespace
+
+RunResult runS3d(const std::string& args) { return runS3dWith("", "", args); }
+
+RunResult runS3dIn(const fs::path& cwd, const std::string& args) { return runS3dWith(cwd, "", args); }
+
+RunResult runS3dWithEnv(const std::string& assignments, const std::string& args) {
+  return runS3dWith("", assignments, args);
 }
 
 std::vector<std::string> filesBelow(const fs::path& dir) {

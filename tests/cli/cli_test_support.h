@@ -27,6 +27,9 @@ RunResult runS3d(const std::string& args);
 // The same with `cwd` as the working folder (for relative paths in args).
 RunResult runS3dIn(const fs::path& cwd, const std::string& args);
 
+// The same with environment variables for s3d (shell text, e.g. "LD_DEBUG=files").
+RunResult runS3dWithEnv(const std::string& assignments, const std::string& args);
+
 // Single-quoted for the shell.
 std::string q(const fs::path& p);
 

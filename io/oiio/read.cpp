@@ -1,0 +1,103 @@
+// Reading through OpenImageIO, for io/image_io.cpp: the header of a file, then all of its
+// channels as float in one call (8/16-bit values arrive normalized to [0,1], OIIO's convention).
+
+#include <OpenImageIO/imageio.h>
+
+#include <memory>
+
+#include "io/oiio/functions.h"
+
+namespace s3d::oiio {
+
+struct Reader {
+  std::unique_ptr<OIIO::ImageInput> in;
+};
+
+namespace {
+
+// The largest code of an integer pixel type; 1 for float types.
+double codeMaxOf(OIIO::TypeDesc format) {
+  switch (format.basetype) {
+    case OIIO::TypeDesc::UINT8:
+      return 255.0;
+    case OIIO::TypeDesc::INT8:
+      return 127.0;
+    case OIIO::TypeDesc::UINT16:
+      return 65535.0;
+    case OIIO::TypeDesc::INT16:
+      return 32767.0;
+    case OIIO::TypeDesc::UINT32:
+      return 4294967295.0;
+    case OIIO::TypeDesc::INT32:
+      return 2147483647.0;
+    default:
+      return 1.0;
+  }
+}
+
+// Header attributes named "s3d:*", numbers stringified.
+std::vector<std::pair<std::string, std::string>> s3dAttributes(const OIIO::ImageSpec& spec) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const OIIO::ParamValue& p : spec.extra_attribs) {
+    const std::string name = p.name().string();
+    if (name.rfind("s3d:", 0) == 0) out.emplace_back(name, p.get_string(0));
+  }
+  return out;
+}
+
+StoredHeader headerOf(const OIIO::ImageSpec& spec) {
+  StoredHeader h;
+  h.width = spec.width;
+  h.height = spec.height;
+  h.depth = spec.depth;
+  h.channels = spec.nchannels;
+  h.x = spec.x;
+  h.y = spec.y;
+  h.fullX = spec.full_x;
+  h.fullY = spec.full_y;
+  h.fullWidth = spec.full_width;
+  h.fullHeight = spec.full_height;
+  h.codeMax = codeMaxOf(spec.format);
+  h.channelNames = spec.channelnames;
+  h.attributes = s3dAttributes(spec);
+  return h;
+}
+
+}  // namespace
+
+Reader* openImage(const char* path, StoredHeader* header, std::string* problem) {
+  try {
+    OIIO::ImageSpec config;  // values as stored: no premultiplying of PNG/TIFF color by alpha
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto reader = std::make_unique<Reader>();
+    reader->in = OIIO::ImageInput::open(path, &config);
+    if (!reader->in) {
+      *problem = "cannot open: " + OIIO::geterror();
+      return nullptr;
+    }
+    *header = headerOf(reader->in->spec());
+    return reader.release();
+  } catch (const std::exception& e) {
+    *problem = std::string("cannot open: ") + e.what();
+    return nullptr;
+  }
+}
+
+bool readPixels(Reader* reader, float* pixels, std::string* problem) {
+  try {
+    OIIO::ImageInput& in = *reader->in;
+    if (in.read_image(0, 0, 0, in.spec().nchannels, OIIO::TypeDesc::FLOAT, pixels)) return true;
+    *problem = "cannot read pixels: " + in.geterror();
+  } catch (const std::exception& e) {
+    *problem = std::string("cannot read pixels: ") + e.what();
+  }
+  return false;
+}
+
+void closeImage(Reader* reader) {
+  if (!reader) return;
+  reader->in->close();
+  delete reader;
+}
+
+}  // namespace s3d::oiio
