@@ -14,10 +14,36 @@
 #error "S3D_OIIO_MODULE_BUILT_PATH (the module's path in the build tree) is set by io/CMakeLists.txt"
 #endif
 
+// AddressSanitizer's runtime refuses RTLD_DEEPBIND (it must see every malloc): openFlags.
+#if defined(__SANITIZE_ADDRESS__)
+#define S3D_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define S3D_UNDER_ASAN 1
+#endif
+#endif
+
 namespace s3d {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Lazy binding, as for the libraries s3d links; local, since only the table is looked up.
+// RTLD_DEEPBIND makes the module's ~260 libraries look up their symbols in their own tree
+// before s3d's: without it every lookup first misses through the ~150 libraries s3d already
+// has, and the load took 0.1 s longer than linking OpenImageIO directly (the same number of
+// lookups, measured by LD_DEBUG=statistics, each longer). s3d defines no symbol those libraries
+// take from it, and the libraries both trees share are loaded once, so each symbol resolves to
+// the same definition either way; except a preloaded one (LD_PRELOAD, e.g. another malloc),
+// which deep binding would bypass: then, and under AddressSanitizer, the plain lookup is used.
+int openFlags() {
+#ifdef S3D_UNDER_ASAN
+  return RTLD_LAZY | RTLD_LOCAL;
+#else
+  const char* preload = std::getenv("LD_PRELOAD");
+  return RTLD_LAZY | RTLD_LOCAL | (preload && *preload ? 0 : RTLD_DEEPBIND);
+#endif
+}
 
 std::string dlerrorText() {
   const char* e = dlerror();
@@ -27,7 +53,7 @@ std::string dlerrorText() {
 // The table of the module at path, or nullptr with why not in *problem. A refused module is
 // closed again; a taken one stays loaded for the process.
 const oiio::Module* tryLoad(const std::string& path, std::string* problem) {
-  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  void* handle = dlopen(path.c_str(), openFlags());
   if (!handle) {
     *problem = dlerrorText();  // "<path>: cannot open shared object file: ...": path said once
     if (problem->rfind(path + ": ", 0) == 0) problem->erase(0, path.size() + 2);
