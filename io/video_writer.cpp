@@ -382,40 +382,38 @@ void VideoWriter::write(const cv::Mat& image, int frameNumber, std::optional<Vid
 }
 
 void VideoWriter::Impl::fillFromRgb(const cv::Mat& image, int frameNumber) {
-  Impl& m = *this;
   cv::Mat rgb;
-  const int want = m.wide ? CV_16UC3 : CV_8UC3;
+  const int want = wide ? CV_16UC3 : CV_8UC3;
   if (image.type() == CV_32FC3 || image.type() == CV_32FC4)
-    rgb = integerRgb(image, m.wide);
+    rgb = integerRgb(image, wide);
   else if (image.type() == CV_8UC3 || image.type() == CV_16UC3)
     rgb = image.type() == want ? image
                                : [&] {
                                    cv::Mat r;
-                                   image.convertTo(r, want, m.wide ? 257.0 : 1.0 / 257.0);
+                                   image.convertTo(r, want, wide ? 257.0 : 1.0 / 257.0);
                                    return r;
                                  }();
   else
-    throw ioError(m.path, frameNumber, "image must be CV_32FC3, CV_32FC4, CV_16UC3 or CV_8UC3");
+    throw ioError(path, frameNumber, "image must be CV_32FC3, CV_32FC4, CV_16UC3 or CV_8UC3");
   if (!rgb.isContinuous()) rgb = rgb.clone();
-  if (av_frame_make_writable(m.frame.get()) < 0) throw ioError(m.path, frameNumber, "out of memory");
+  if (av_frame_make_writable(frame.get()) < 0) throw ioError(path, frameNumber, "out of memory");
   const uint8_t* src[4] = {rgb.data, nullptr, nullptr, nullptr};
   const int srcStride[4] = {int(rgb.step[0]), 0, 0, 0};
-  sws_scale(m.scale.get(), src, srcStride, 0, m.size.height, m.frame->data, m.frame->linesize);
+  sws_scale(scale.get(), src, srcStride, 0, size.height, frame->data, frame->linesize);
 }
 
 void VideoWriter::Impl::send(std::optional<VideoFrameTime> time, int frameNumber) {
-  Impl& m = *this;
-  const int64_t pts = time ? time->pts - m.offset : m.nextPts;
+  const int64_t pts = time ? time->pts - offset : nextPts;
   const int64_t duration = time ? std::max<int64_t>(time->duration, 1) : 1;
-  if (pts < m.nextPts && m.frames > 0)
-    throw ioError(m.path, frameNumber, "timestamps go backward");
-  m.frame->pts = pts;
-  m.nextPts = pts + duration;
-  m.durations[pts] = duration;
-  const int err = avcodec_send_frame(m.enc.get(), m.frame.get());
-  if (err < 0) throw ioError(m.path, frameNumber, "cannot encode: " + ffmpeg::errorText(err));
-  m.writePackets();
-  ++m.frames;
+  if (pts < nextPts && frames > 0)
+    throw ioError(path, frameNumber, "timestamps go backward");
+  frame->pts = pts;
+  nextPts = pts + duration;
+  durations[pts] = duration;
+  const int err = avcodec_send_frame(enc.get(), frame.get());
+  if (err < 0) throw ioError(path, frameNumber, "cannot encode: " + ffmpeg::errorText(err));
+  writePackets();
+  ++frames;
 }
 
 void VideoWriter::close() {

@@ -95,6 +95,35 @@ TEST(VideoWriter, ClampsFloatValuesAndMapsNanToZero) {
   EXPECT_EQ(back[0].at<cv::Vec3b>(0, 1), cv::Vec3b(255, 0, 255));
 }
 
+// Float pictures go to a Y'CbCr encoder in one conversion: the codes in the file are the
+// matrix's own (a picture under 720 lines is BT.601, limited range), clamped first.
+TEST(VideoWriter, FloatPicturesBecomeTheMatrixsCodesInAYuvFile) {
+  TestDir dir;
+  const std::string path = dir.file("yuv.mkv");
+  cv::Mat image(kSize, CV_32FC4, cv::Scalar(1, 0, 0, 0.25));  // red; alpha is dropped
+  for (int y = 0; y < kSize.height; ++y)
+    for (int x = kSize.width / 2; x < kSize.width; ++x) image.at<cv::Vec4f>(y, x) = {2.f, NAN, 0.5f, 1.f};
+  VideoWriteSettings s = settingsFor("ffv1");  // lossless: the file holds the codes written
+  s.encode.pixelFormat = "yuv444p";
+  VideoWriter writer(path, kSize, s);
+  writer.write(image, 0);
+  writer.close();
+  // Planar Y, Cb, Cr of w x h bytes each, read into a w x h three-byte Mat's memory.
+  const std::vector<cv::Mat> back = test::ffmpegDecode(path, "yuv444p", kSize);
+  ASSERT_EQ(back.size(), 1u);
+  const uint8_t* planes = back[0].data;
+  const size_t n = size_t(kSize.area());
+  auto codes = [&](int x, int y) {
+    const size_t i = size_t(y * kSize.width + x);
+    return cv::Vec3i(planes[i], planes[n + i], planes[2 * n + i]);
+  };
+  EXPECT_EQ(codes(3, 5), cv::Vec3i(81, 90, 240));  // BT.601 red
+  // (1, 0, 0.5) after the clamp: Y = 0.299 + 0.114 / 2.
+  const double yy = 0.299 + 0.114 * 0.5;
+  EXPECT_EQ(codes(20, 5), cv::Vec3i(int(std::lround(16 + 219 * yy)), int(std::lround(128 + 224 * (0.5 - yy) / 1.772)),
+                                    int(std::lround(128 + 224 * (1 - yy) / 1.402))));
+}
+
 TEST(VideoWriter, RemovesTheTemporaryFileWhenNotClosed) {
   TestDir dir;
   {
