@@ -245,13 +245,19 @@ void addFrameBloom(FrameRun& r, PassDecision& d) {
   if (!v.result.bloomHadSource) d = skip("no pixel above the threshold this frame");
 }
 
+// Exposure (unless bloom applied it), tone map, sRGB encode and the grade in one pass over the
+// frame, into scratch.exposed; the grade's own pass has nothing left to do (no cut lies between
+// the two).
 void toneMapDisplay(FrameRun& r, PassDecision&) {
-  exposeForDisplay(r);
-  toneMapToSrgb(r.post->state.scratch.exposed, r.s.post.curve);
-  r.post->display = &r.post->state.scratch.exposed;
+  PostRun& p = *r.post;
+  cv::Mat& out = p.state.scratch.exposed;
+  const ColorLut* grade = r.s.post.grade ? &r.s.post.lut : nullptr;
+  if (p.exposed)
+    encodeDisplay(out, out, 1.0f, r.s.post.curve, grade);
+  else
+    encodeDisplay(out, *p.hdr, float(r.frameExposure->bufferExposure), r.s.post.curve, grade);
+  p.display = &out;
 }
-
-void gradeDisplay(FrameRun& r, PassDecision&) { applyLut(r.post->state.scratch.exposed, r.s.post.lut); }
 
 void antialiasDisplay(FrameRun& r, PassDecision&) {
   ViewPost& v = r.post->state;
@@ -297,7 +303,7 @@ struct FramePass {
   Pass id;
   const char* name;
   PassDecision (*decide)(const PassFacts& f, const PassPlan& before);
-  void (*run)(FrameRun& r, PassDecision& d);
+  void (*run)(FrameRun& r, PassDecision& d);  // null: an earlier pass does its work
 };
 
 // The frame, pass by pass, in the order the passes run.
@@ -321,14 +327,15 @@ constexpr FramePass kPasses[] = {
      addFrameBloom},
     {Pass::ToneMap, "tone map",
      [](const PassFacts& f, const PassPlan&) {
-       return runs(postChainOn(f.s.post) ? "the display image" : "the display image (no post effect on)");
+       if (!postChainOn(f.s.post)) return runs("the display image (no post effect on)");
+       return runs(f.s.post.grade ? "the display image, graded in the same pass" : "the display image");
      },
      toneMapDisplay},
     {Pass::ColorGrade, "color grade",
      [](const PassFacts& f, const PassPlan&) {
-       return runsIf(f.s.post.grade, std::to_string(f.s.post.lut.size) + "^3 LUT", "grading off");
+       return runsIf(f.s.post.grade, std::to_string(f.s.post.lut.size) + "^3 LUT, in the tone map's pass", "grading off");
      },
-     gradeDisplay},
+     nullptr},
     {Pass::Mlaa, "mlaa", [](const PassFacts& f, const PassPlan&) { return runsIf(f.s.post.mlaa, "on", "mlaa off"); },
      antialiasDisplay},
     {Pass::TrueEyes, "true eyes", [](const PassFacts& f, const PassPlan&) { return runsIf(f.s.truth, "--truth", "no --truth"); },
@@ -406,7 +413,7 @@ void walkPasses(FrameRun& r, PassPlan& plan, Pass from, Pass to) {
     const FramePass& p = kPasses[i];
     if (p.id == cutPass) captureCut(r);
     PassDecision& d = plan[p.id];
-    if (!d.runs) continue;
+    if (!d.runs || !p.run) continue;  // no run: its work is done in an earlier pass
     const auto t = Clock::now();
     p.run(r, d);
     d.ms = d.runs ? d.ms + msSince(t) : 0;

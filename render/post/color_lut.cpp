@@ -88,7 +88,7 @@ inline std::size_t cellOf(const cv::Vec3f& c, int n, float scale, float t[3]) {
 }
 
 // Trilinear interpolation in the cell whose first entry is p (entries of r, g, b: cv::Vec3f,
-// or four floats for the image loop) as seven lerps: four along red (neighbouring entries),
+// or the packed entries of the image loops) as seven lerps: four along red (neighbouring entries),
 // two along green (gStep entries on), one along blue (bStep). The same operations per channel
 // for either entry type, hence the same results.
 template <class Entry>
@@ -107,24 +107,31 @@ cv::Vec3f applyLut(const ColorLut& lut, cv::Vec3f c) {
   return trilinear(lut.table.data() + cellOf(c, lut.size, float(lut.size - 1), t), n, n * n, t);
 }
 
+PackedLut packLut(const ColorLut& lut) {
+  CV_Assert(lut.size >= 2 && lut.table.size() == std::size_t(lut.size) * lut.size * lut.size);
+  PackedLut packed;
+  packed.size = lut.size;
+  packed.table.resize(lut.table.size());
+  for (std::size_t q = 0; q < lut.table.size(); ++q)
+    packed.table[q] = PackedLut::Entry{lut.table[q][0], lut.table[q][1], lut.table[q][2], 0.0f};
+  return packed;
+}
+
+void applyLutRow(const PackedLut& lut, cv::Vec3f* px, int n) {
+  const int size = lut.size;
+  const float scale = float(size - 1);
+  const std::size_t gStep = std::size_t(size), bStep = gStep * gStep;
+  for (int x = 0; x < n; ++x) {
+    float t[3];
+    const PackedLut::Entry o = trilinear(lut.table.data() + cellOf(px[x], size, scale, t), gStep, bStep, t);
+    px[x] = cv::Vec3f(o[0], o[1], o[2]);
+  }
+}
+
 void applyLut(cv::Mat& rgb, const ColorLut& lut) {
-  CV_Assert(rgb.type() == CV_32FC3 && lut.size >= 2 && lut.table.size() == std::size_t(lut.size) * lut.size * lut.size);
-  // The table as four floats an entry (the fourth unused): each tap is one vector load, and
-  // the lerps run on r, g, b at once.
-  typedef float Float4 __attribute__((vector_size(16)));
-  std::vector<Float4> table(lut.table.size());
-  for (std::size_t q = 0; q < table.size(); ++q) table[q] = Float4{lut.table[q][0], lut.table[q][1], lut.table[q][2], 0.0f};
-  const int n = lut.size;
-  const float scale = float(n - 1);
-  const std::size_t gStep = std::size_t(n), bStep = gStep * gStep;
-  tbb::parallel_for(0, rgb.rows, [&](int y) {
-    cv::Vec3f* px = rgb.ptr<cv::Vec3f>(y);
-    for (int x = 0; x < rgb.cols; ++x) {
-      float t[3];
-      const Float4 o = trilinear(table.data() + cellOf(px[x], n, scale, t), gStep, bStep, t);
-      px[x] = cv::Vec3f(o[0], o[1], o[2]);
-    }
-  });
+  CV_Assert(rgb.type() == CV_32FC3);
+  const PackedLut packed = packLut(lut);
+  tbb::parallel_for(0, rgb.rows, [&](int y) { applyLutRow(packed, rgb.ptr<cv::Vec3f>(y), rgb.cols); });
 }
 
 }  // namespace s3d

@@ -31,4 +31,16 @@ cv::Vec3f applyLut(const ColorLut& lut, cv::Vec3f c);
 // applyLut on every pixel of `rgb` (CV_32FC3, in place). Rows in parallel, deterministic.
 void applyLut(cv::Mat& rgb, const ColorLut& lut);
 
+// The LUT laid out for image loops: four floats an entry (the fourth unused), so that each tap
+// is one vector load and the lerps run on r, g, b at once.
+struct PackedLut {
+  typedef float Entry __attribute__((vector_size(16)));
+  int size = 0;
+  std::vector<Entry> table;
+};
+PackedLut packLut(const ColorLut& lut);
+
+// applyLut on the n pixels at px, in place: the same results as applyLut(lut, c) on each.
+void applyLutRow(const PackedLut& lut, cv::Vec3f* px, int n);
+
 }  // namespace s3d

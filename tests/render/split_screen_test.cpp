@@ -43,7 +43,8 @@ TEST(SplitScreen, TheCompositeGoesThroughThePostChain) {
   SplitFrame f;
   renderSplitFrame(f, s, meshes, 1, settings, a, nullptr);
   ASSERT_EQ(f.post.result.display.size(), cv::Size(96, 54));
-  EXPECT_GT(f.postTimes[Pass::ColorGrade].ms, 0);
+  EXPECT_TRUE(f.postTimes.runs(Pass::ColorGrade));
+  EXPECT_GT(f.postTimes[Pass::ToneMap].ms, 0);  // with the grade, in one pass
   EXPECT_GT(f.postTimes[Pass::MotionBlur].ms, 0);
   EXPECT_GT(maxAbsDiff(f.post.result.display, toDisplaySrgb8(f.buffer, f.exposure.bufferExposure)), 8);
 }
