@@ -64,7 +64,8 @@ Taps tapsAt(double p, int n) {
   return {i0, std::min(i0 + 1, n - 1), float(p - i0)};
 }
 
-// Chroma position (in chroma samples) of luma index x under a shift and siting.
+// Chroma position (in chroma samples) of luma index x under a shift and siting (cosited: at
+// the even luma indices, as top siting is down; else midway between 2j and 2j + 1).
 double chromaPosition(int x, int shift, bool cosited) {
   if (shift == 0) return x;
   return cosited ? x / 2.0 : x / 2.0 - 0.25;
@@ -126,8 +127,7 @@ void toRgb(const YuvPlanes& in, cv::Size size, const YuvFormat& f, const Matrix&
     std::vector<float> cb(size_t(cw), 0.f), cr(size_t(cw), 0.f), cbRow(size_t(w), 0.f), crRow(size_t(w), 0.f);
     std::vector<float> r(size_t(w), 0.f), g(size_t(w), 0.f), b(size_t(w), 0.f);
     for (int y = rows.begin(); y < rows.end(); ++y) {
-      const double py = f.chromaShiftY == 0 ? y : f.topY ? y / 2.0 : y / 2.0 - 0.25;
-      const Taps down = tapsAt(py, chH);
+      const Taps down = tapsAt(chromaPosition(y, f.chromaShiftY, f.topY), chH);
       const T* __restrict u0 = rowOf<T>(in.data[1], in.stride[1], down.i0);
       const T* __restrict u1 = rowOf<T>(in.data[1], in.stride[1], down.i1);
       const T* __restrict v0 = rowOf<T>(in.data[2], in.stride[2], down.i0);
