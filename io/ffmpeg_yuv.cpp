@@ -7,14 +7,13 @@ extern "C" {
 }
 
 namespace s3d::ffmpeg {
-namespace {
+
+AVColorSpace defaultMatrix(int height) { return height >= 720 ? AVCOL_SPC_BT709 : AVCOL_SPC_SMPTE170M; }
 
 bool isJpegFormat(AVPixelFormat format) {
   const char* name = av_get_pix_fmt_name(format);
   return name && std::string(name).rfind("yuvj", 0) == 0;
 }
-
-}  // namespace
 
 std::optional<YuvFormat> yuvFormatOf(AVPixelFormat format, AVChromaLocation location) {
   const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(format);
@@ -49,6 +48,8 @@ std::optional<YuvFormat> yuvFormatOf(AVPixelFormat format, AVChromaLocation loca
 std::optional<YuvCoding> yuvCodingOf(AVColorSpace matrix, AVColorRange range, AVPixelFormat format,
                                      int height) {
   YuvCoding c;
+  if (matrix == AVCOL_SPC_UNSPECIFIED || matrix == AVCOL_SPC_RGB || matrix == AVCOL_SPC_RESERVED)
+    matrix = defaultMatrix(height);
   switch (matrix) {
     case AVCOL_SPC_BT709: c.kr = 0.2126; c.kb = 0.0722; break;
     case AVCOL_SPC_FCC: c.kr = 0.30; c.kb = 0.11; break;
@@ -57,17 +58,6 @@ std::optional<YuvCoding> yuvCodingOf(AVColorSpace matrix, AVColorRange range, AV
     case AVCOL_SPC_SMPTE240M: c.kr = 0.212; c.kb = 0.087; break;
     case AVCOL_SPC_BT2020_NCL:
     case AVCOL_SPC_BT2020_CL: c.kr = 0.2627; c.kb = 0.0593; break;
-    case AVCOL_SPC_UNSPECIFIED:
-    case AVCOL_SPC_RGB:
-    case AVCOL_SPC_RESERVED:
-      if (height >= 720) {
-        c.kr = 0.2126;
-        c.kb = 0.0722;
-      } else {
-        c.kr = 0.299;
-        c.kb = 0.114;
-      }
-      break;
     default: return std::nullopt;
   }
   c.fullRange = range == AVCOL_RANGE_JPEG || (range == AVCOL_RANGE_UNSPECIFIED && isJpegFormat(format));

@@ -21,6 +21,13 @@ std::optional<YuvFormat> yuvFormatOf(AVPixelFormat format, AVChromaLocation loca
 std::optional<YuvCoding> yuvCodingOf(AVColorSpace matrix, AVColorRange range, AVPixelFormat format,
                                      int height);
 
+// The matrix of a stream whose tag gives none (unspecified or RGB): BT.709 from 720 lines up,
+// BT.601 (SMPTE 170M) below.
+AVColorSpace defaultMatrix(int height);
+
+// A JPEG (yuvj, full range) pixel format.
+bool isJpegFormat(AVPixelFormat format);
+
 // The planes of a decoded or writable picture.
 YuvPlanes planesOf(const AVFrame& f);
 

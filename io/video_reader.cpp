@@ -290,7 +290,7 @@ AVPixelFormat rgbFormat(int bits) { return bits > 8 ? AV_PIX_FMT_RGB48 : AV_PIX_
 void setConversionColor(SwsContext* sws, const AVFrame& f) {
   int matrix = f.colorspace;
   if (matrix == AVCOL_SPC_UNSPECIFIED || matrix == AVCOL_SPC_RGB || matrix > AVCOL_SPC_BT2020_CL)
-    matrix = f.height >= 720 ? SWS_CS_ITU709 : SWS_CS_ITU601;
+    matrix = ffmpeg::defaultMatrix(f.height);  // swscale's table takes FFmpeg's matrix numbers
   const int fullIn = f.color_range == AVCOL_RANGE_JPEG ? 1 : 0;
   sws_setColorspaceDetails(sws, sws_getCoefficients(matrix), fullIn,
                            sws_getCoefficients(SWS_CS_DEFAULT), 1, 0, 1 << 16, 1 << 16);

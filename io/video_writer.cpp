@@ -9,9 +9,9 @@
 #include <limits>
 #include <map>
 
-#include "io/atomic_file.h"
 #include <tbb/parallel_for.h>
 
+#include "io/atomic_file.h"
 #include "io/ffmpeg_handles.h"
 #include "io/ffmpeg_yuv.h"
 #include "io/io_error.h"
@@ -155,10 +155,9 @@ void VideoWriter::Impl::openEncoder() {
     tags.range = AVCOL_RANGE_JPEG;
   } else {
     if (tags.matrix == AVCOL_SPC_UNSPECIFIED || tags.matrix == AVCOL_SPC_RGB)
-      tags.matrix = size.height >= 720 ? AVCOL_SPC_BT709 : AVCOL_SPC_SMPTE170M;
+      tags.matrix = ffmpeg::defaultMatrix(size.height);
     if (tags.range == AVCOL_RANGE_UNSPECIFIED)
-      tags.range = std::string(av_get_pix_fmt_name(pix)).rfind("yuvj", 0) == 0 ? AVCOL_RANGE_JPEG
-                                                                              : AVCOL_RANGE_MPEG;
+      tags.range = ffmpeg::isJpegFormat(pix) ? AVCOL_RANGE_JPEG : AVCOL_RANGE_MPEG;
   }
   if (!rgb) {
     yuv = ffmpeg::yuvFormatOf(pix, AVCHROMA_LOC_UNSPECIFIED);
@@ -371,13 +370,12 @@ void VideoWriter::write(const cv::Mat& image, int frameNumber, std::optional<Vid
     throw ioError(m.path, frameNumber, "image is " + sizeText(image.size()) + ", the video " +
                                            sizeText(m.size));
   m.lastFrame = frameNumber;
+  if (av_frame_make_writable(m.frame.get()) < 0) throw ioError(m.path, frameNumber, "out of memory");
   const bool floats = image.type() == CV_32FC3 || image.type() == CV_32FC4;
-  if (floats && m.yuv) {
-    if (av_frame_make_writable(m.frame.get()) < 0) throw ioError(m.path, frameNumber, "out of memory");
+  if (floats && m.yuv)
     rgbToYuv(image, *m.yuv, m.coding, ffmpeg::planesOf(*m.frame));
-  } else {
+  else
     m.fillFromRgb(image, frameNumber);
-  }
   m.send(time, frameNumber);
 }
 
@@ -396,7 +394,6 @@ void VideoWriter::Impl::fillFromRgb(const cv::Mat& image, int frameNumber) {
   else
     throw ioError(path, frameNumber, "image must be CV_32FC3, CV_32FC4, CV_16UC3 or CV_8UC3");
   if (!rgb.isContinuous()) rgb = rgb.clone();
-  if (av_frame_make_writable(frame.get()) < 0) throw ioError(path, frameNumber, "out of memory");
   const uint8_t* src[4] = {rgb.data, nullptr, nullptr, nullptr};
   const int srcStride[4] = {int(rgb.step[0]), 0, 0, 0};
   sws_scale(scale.get(), src, srcStride, 0, size.height, frame->data, frame->linesize);
